@@ -6,7 +6,8 @@
 //!   curvatures of the modal series in the principal axes turned by the pitch
 //!   θ(ψ) (the same strain energy as the residual's elastic forces,
 //!   [`elastic`](super::elastic)); at θ = 0 they are EI_flap·w''(0), EI_lag·v''(0),
-//!   GJ·φ'(0). This path converges more slowly with the number of modes.
+//!   GJ·φ'(0). This path converges more slowly with the number of modes (torsion
+//!   slowest; measured in `load_paths_tests.rs`).
 //!
 //! Sign conventions (blade frame B, x outboard, y leading edge, z up): M_yR is
 //! positive when the blade bends up (= EI w''), M_zR positive bending toward the

@@ -45,6 +45,8 @@ mod fe_tests;
 #[cfg(test)]
 mod limit_tests;
 #[cfg(test)]
+mod load_paths_tests;
+#[cfg(test)]
 mod loads_tests;
 #[cfg(test)]
 mod trim_tests;
