@@ -8,17 +8,22 @@ use crate::blade::{
 };
 
 pub(crate) fn fe_model(lag: f64, x_i: f64, x_a: f64) -> RotorModel {
+    fe_model_with(lag, x_i, x_a, &ModesOptions::default())
+}
+
+/// The baseline blade tuned to 1.12 / `lag` / 3.2 per rev with uniform offsets
+/// x_I, x_A (by R), on the mesh and modes of `opts`.
+pub(crate) fn fe_model_with(lag: f64, x_i: f64, x_a: f64, opts: &ModesOptions) -> RotorModel {
     let rp = RotorParams::baseline();
     let targets = FrequencyTargets {
         flap: 1.12,
         lag,
         torsion: 3.2,
     };
-    let opts = ModesOptions::default();
     let tuned = tune_stiffness(
         &baseline_blade(rp.chord()),
         &targets,
-        &opts,
+        opts,
         &TuningOptions::default(),
     )
     .unwrap();
@@ -27,7 +32,7 @@ pub(crate) fn fe_model(lag: f64, x_i: f64, x_a: f64) -> RotorModel {
         s.x_i = x_i;
         s.x_a = x_a;
     }
-    let modes = rotating_modes(&props, &opts).unwrap();
+    let modes = rotating_modes(&props, opts).unwrap();
     RotorModel::new(
         modes.basis,
         props,

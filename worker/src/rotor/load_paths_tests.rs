@@ -20,10 +20,8 @@
 //! of cubic-Hermite bending and quadratic twist): flap 0.8 %, lag 1.9 %, torsion
 //! 3.6 % (measured, not asserted: 60-mode trims are slow for a unit test).
 
-use super::{AircraftParams, Numerics, RotorModel, RotorParams};
-use crate::blade::{
-    FrequencyTargets, ModesOptions, TuningOptions, baseline_blade, rotating_modes, tune_stiffness,
-};
+use super::{AircraftParams, Numerics};
+use crate::blade::ModesOptions;
 
 const MODES: [usize; 4] = [6, 10, 20, 40];
 
@@ -32,38 +30,13 @@ const MODES: [usize; 4] = [6, 10, 20, 40];
 /// tuned to 1.12 / `lag` / 3.2 per rev with uniform offsets x_I, x_A (by R), and
 /// the p-p of the unrotated lag curvature moment EI_lag·v''(0).
 fn paths_with_modes(n_modes: usize, lag: f64, x_i: f64, x_a: f64) -> ([f64; 6], f64) {
-    let n_elements = 20;
     let ac = AircraftParams::baseline();
-    let rp = RotorParams::baseline();
-    let targets = FrequencyTargets {
-        flap: 1.12,
-        lag,
-        torsion: 3.2,
-    };
     let opts = ModesOptions {
         n_modes,
-        n_elements,
+        n_elements: 20,
         ..ModesOptions::default()
     };
-    let tuned = tune_stiffness(
-        &baseline_blade(rp.chord()),
-        &targets,
-        &opts,
-        &TuningOptions::default(),
-    )
-    .unwrap();
-    let mut props = tuned.properties;
-    for s in &mut props.sections {
-        s.x_i = x_i;
-        s.x_a = x_a;
-    }
-    let modes = rotating_modes(&props, &opts).unwrap();
-    let model = RotorModel::new(
-        modes.basis,
-        props,
-        rp,
-        Numerics::default().gauss_per_element,
-    );
+    let model = super::fe_tests::fe_model_with(lag, x_i, x_a, &opts);
     let n = Numerics::default();
     let t = super::trim::trim(&model, &ac, &n, None).unwrap();
     let s = &t.state;
