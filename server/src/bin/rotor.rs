@@ -2,15 +2,21 @@
 //! starts the coordinator on a free local port with an SQLite file, N `rotor-worker`
 //! child processes, submits the study, shows its progress, prints the table of
 //! designs and leaves the database for later inspection.
+//!
+//! Run again on the same database after an interruption (Ctrl-C, a crash), it
+//! resumes the unfinished study with the same spec instead of starting another
+//! (`--new` starts another anyway): the coordinator reruns what was in flight.
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use rotor_api::StudySpec;
-use rotor_api::client::{Client, DesignRecord};
+use rotor_api::client::{Client, DesignRecord, StudyStatus};
 use rotor_server::startup::{Coordinator, ServerConfig};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 #[derive(Parser)]
@@ -49,6 +55,10 @@ struct RunArgs {
     /// Print the final designs as JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// Submit a new study even when the database holds an unfinished one with
+    /// the same spec (which is otherwise resumed).
+    #[arg(long)]
+    new: bool,
 }
 
 fn main() -> anyhow::Result<()> {
@@ -160,19 +170,72 @@ fn run(a: RunArgs) -> anyhow::Result<i32> {
         );
     }
 
-    let result = drive(&url, &token, &spec, &a, &db);
+    // Ctrl-C: stop watching, let the workers finish their jobs (the terminal
+    // signals them too), stop the coordinator cleanly; the study stays running
+    // in the database, to be resumed.
+    let interrupted = Arc::new(AtomicBool::new(false));
+    let flag = interrupted.clone();
+    rt.spawn(async move {
+        if tokio::signal::ctrl_c().await.is_ok() {
+            flag.store(true, Ordering::SeqCst);
+        }
+    });
+    let result = drive(&url, &token, &spec, &a, &db, &interrupted);
     stop_workers(&mut children);
     let _ = stop_tx.send(());
     let _ = rt.block_on(server);
     result
 }
 
-fn drive(url: &str, token: &str, spec: &StudySpec, a: &RunArgs, db: &Path) -> anyhow::Result<i32> {
+/// The newest unfinished study in the database whose spec equals `spec`.
+fn resumable(client: &Client, spec: &StudySpec) -> anyhow::Result<Option<StudyStatus>> {
+    let want = serde_json::to_value(spec)?;
+    let studies: Vec<StudyStatus> = client
+        .get_json("/v1/studies")
+        .map_err(|e| anyhow::anyhow!("listing the studies: {e}"))?;
+    for s in studies.into_iter().rev().filter(|s| !s.is_over()) {
+        let export: serde_json::Value = client
+            .get_json(&format!("/v1/studies/{}/export?format=json", s.id))
+            .map_err(|e| anyhow::anyhow!("reading study {}: {e}", s.id))?;
+        if export.get("spec") == Some(&want) {
+            return Ok(Some(s));
+        }
+    }
+    Ok(None)
+}
+
+fn drive(
+    url: &str,
+    token: &str,
+    spec: &StudySpec,
+    a: &RunArgs,
+    db: &Path,
+    interrupted: &AtomicBool,
+) -> anyhow::Result<i32> {
     let client = Client::new(url, Some(token.to_string()));
-    let created = client
-        .create_study(spec)
-        .map_err(|e| anyhow::anyhow!("submitting the study: {e}"))?;
-    let id = created.id.clone();
+    let resumed = if a.new {
+        None
+    } else {
+        resumable(&client, spec)?
+    };
+    let id = match resumed {
+        Some(s) => {
+            eprintln!(
+                "resuming study {} from {} ({} of {} designs evaluated; --new starts another)",
+                s.id,
+                db.display(),
+                s.designs_evaluated + s.designs_failed,
+                spec.optimizer.max_designs
+            );
+            s.id
+        }
+        None => {
+            client
+                .create_study(spec)
+                .map_err(|e| anyhow::anyhow!("submitting the study: {e}"))?
+                .id
+        }
+    };
     let bar = if a.quiet {
         ProgressBar::hidden()
     } else {
@@ -196,6 +259,14 @@ fn drive(url: &str, token: &str, spec: &StudySpec, a: &RunArgs, db: &Path) -> an
         ));
         if s.is_over() {
             break s;
+        }
+        if interrupted.load(Ordering::SeqCst) {
+            bar.abandon();
+            eprintln!(
+                "interrupted: study {id} is left running in {}; run the same command again to resume it",
+                db.display()
+            );
+            return Ok(130);
         }
         std::thread::sleep(Duration::from_millis(200));
     };
@@ -248,7 +319,7 @@ fn print_table(spec: &StudySpec, designs: &[DesignRecord]) {
     for n in &names {
         head.push_str(&format!(" {n:>12}"));
     }
-    head.push_str(&format!(" {:>11}", "max g"));
+    head.push_str(&format!(" {:>11}  {}", "max g", "of"));
     println!("{head}");
     for d in designs {
         let mut line = format!(
@@ -269,14 +340,15 @@ fn print_table(spec: &StudySpec, designs: &[DesignRecord]) {
                 d.variables.get(*n).copied().unwrap_or(f64::NAN)
             ));
         }
-        let g = d
+        // The most violated (or least satisfied) constraint, by name.
+        let worst = d
             .constraints
             .as_ref()
-            .and_then(|c| c.values().copied().reduce(f64::max));
-        line.push_str(&format!(
-            " {:>11}",
-            g.map(|g| format!("{g:.3e}")).unwrap_or_else(|| "-".into())
-        ));
+            .and_then(|c| c.iter().max_by(|a, b| a.1.total_cmp(b.1)));
+        match worst {
+            Some((name, g)) => line.push_str(&format!(" {g:>11.3e}  {name}")),
+            None => line.push_str(&format!(" {:>11}", "-")),
+        }
         println!("{line}");
         if let Some(f) = &d.failure {
             println!("       failed: {f}");
