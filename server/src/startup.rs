@@ -74,6 +74,55 @@ pub struct Coordinator {
     pub sched: Arc<Scheduler>,
     listener: tokio::net::TcpListener,
     router: axum::Router,
+    /// Held for the coordinator's life: see [`lock_database`].
+    _lock: std::fs::File,
+}
+
+/// The lock file beside the database, `<db>.lock`.
+pub fn lock_path(db: &std::path::Path) -> PathBuf {
+    let mut p = db.as_os_str().to_owned();
+    p.push(".lock");
+    PathBuf::from(p)
+}
+
+/// Takes the exclusive lock that makes one coordinator the only one on `db`.
+///
+/// Leases and ready queues live in the coordinator's memory, so a second
+/// coordinator on the same file would lease the same jobs again and run the
+/// optimizer twice. The lock (flock on `<db>.lock`, holding our pid for the
+/// message) is released by the kernel when the process ends, however it ends, so
+/// a restart after SIGKILL finds it free.
+pub fn lock_database(db: &std::path::Path) -> anyhow::Result<std::fs::File> {
+    use std::io::{Read, Seek, Write};
+    let path = lock_path(db);
+    let mut f = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(&path)
+        .map_err(|e| anyhow::anyhow!("cannot open the lock file {}: {e}", path.display()))?;
+    match f.try_lock() {
+        Ok(()) => {
+            f.set_len(0)?;
+            f.rewind()?;
+            writeln!(f, "{}", std::process::id())?;
+            Ok(f)
+        }
+        Err(std::fs::TryLockError::WouldBlock) => {
+            let mut pid = String::new();
+            let _ = f.read_to_string(&mut pid);
+            anyhow::bail!(
+                "database {} is in use by another coordinator (pid {}, lock {}): stop it, or give another --db",
+                db.display(),
+                pid.trim(),
+                path.display()
+            )
+        }
+        Err(std::fs::TryLockError::Error(e)) => {
+            anyhow::bail!("cannot lock {}: {e}", path.display())
+        }
+    }
 }
 
 impl Coordinator {
@@ -89,6 +138,7 @@ impl Coordinator {
                     "no token: give --token, `token` in the config file, or ROTOR_TOKEN"
                 )
             })?;
+        let lock = lock_database(&cfg.db)?;
         let store = Store::open(&cfg.db).await?;
         let sched = Scheduler::new(store, cfg.scheduler());
         sched.recover().await?;
@@ -108,6 +158,7 @@ impl Coordinator {
             sched,
             listener,
             router,
+            _lock: lock,
         })
     }
 

@@ -1,9 +1,11 @@
 //! Faults: a worker killed mid-job, the coordinator killed mid-study and restarted.
 //! Either way the study completes with the same designs and evaluations as a clean run.
+//! A second coordinator on the database of a running one is refused.
 
 use rotor_api::client::Client;
 use rotor_e2e::{
-    Server, Worker, analytic_study, fingerprint, wait_over, wait_until, write_worker_config,
+    Server, Worker, analytic_study, binaries, fingerprint, wait_over, wait_until,
+    write_worker_config,
 };
 use std::time::Duration;
 
@@ -85,6 +87,22 @@ fn the_coordinator_killed_mid_study_and_restarted_changes_nothing() {
     wait_until(&client, &id, Duration::from_secs(30), |s| {
         s.designs_evaluated >= 3
     });
+    // A second coordinator on the same file is refused (it would lease the
+    // same jobs again), naming the first one's pid.
+    let second = std::process::Command::new(&binaries().server)
+        .arg("--db")
+        .arg(&db)
+        .args(["--token", TOKEN, "--bind", "127.0.0.1:0"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&second.stderr);
+    assert!(!second.status.success(), "{err}");
+    assert!(
+        err.contains("in use by another coordinator")
+            && err.contains(&format!("pid {}", s1.child.id())),
+        "{err}"
+    );
+    // SIGKILL releases the lock: the restart below takes it.
     s1.kill();
     std::thread::sleep(Duration::from_millis(300));
     // Same address, so the worker (backing off meanwhile) finds it again.
