@@ -1,7 +1,7 @@
 //! `rotor run` interrupted and run again: Ctrl-C (SIGINT) leaves the study running
 //! in the database and exits 130; the same command resumes that study instead of
 //! starting another, and the designs equal those of an uninterrupted run. `--new`
-//! starts a second study.
+//! starts a second study; `rotor show` reads them back.
 
 use rotor_api::client::DesignRecord;
 use rotor_e2e::{analytic_study, binaries, fingerprint, write_worker_config};
@@ -86,4 +86,34 @@ fn an_interrupted_run_resumes_with_the_same_designs() {
     let (again, _, stderr) = finished(rotor(&study, &db, &config, &["--new"]).output().unwrap());
     assert_ne!(again["id"], id.as_str(), "{stderr}");
     assert!(!stderr.contains("resuming"), "{stderr}");
+
+    // `rotor show` reads the database back: both studies listed, the resumed
+    // one's designs as JSON equal to what `rotor run` printed.
+    let show = |args: &[&str]| {
+        Command::new(&binaries().rotor)
+            .arg("show")
+            .arg(&db)
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let out = show(&[]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}");
+    assert!(text.contains(&id) && text.contains(again["id"].as_str().unwrap()));
+    let out = show(&["--study", &id, "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let shown: Vec<DesignRecord> = serde_json::from_value(v["designs"].clone()).unwrap();
+    assert_eq!(fingerprint(&shown), fingerprint(&straight));
+    let out = show(&["--study", &id, "--csv"]);
+    let csv = String::from_utf8_lossy(&out.stdout);
+    assert!(csv.starts_with("index,phase,state,feasible,objective,x1,x2,x3"));
+    assert_eq!(csv.lines().count(), 13);
+    let out = show(&["--study", "no-such-study"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        err.contains("no-such-study") && err.contains("404"),
+        "{err}"
+    );
 }

@@ -11,13 +11,19 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use rotor_api::StudySpec;
-use rotor_api::client::{Client, DesignRecord, StudyStatus};
-use rotor_server::startup::{Coordinator, ServerConfig};
+use rotor_api::client::{Client, StudyStatus};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
+
+mod local;
+mod show;
+mod table;
+
+use local::Local;
+use table::print_table;
 
 #[derive(Parser)]
 #[command(version, about = "Design studies of hingeless-rotor blades")]
@@ -30,6 +36,8 @@ struct Cli {
 enum Cmd {
     /// Run a study file with a local coordinator and N local workers.
     Run(RunArgs),
+    /// Show the studies of a database and the designs of one (no workers run).
+    Show(show::ShowArgs),
 }
 
 #[derive(clap::Args)]
@@ -61,12 +69,23 @@ struct RunArgs {
     new: bool,
 }
 
-fn main() -> anyhow::Result<()> {
+fn main() {
+    // A closed pipe (`rotor show db | head`) ends us quietly, as it does any
+    // Unix filter, instead of a panic in println!.
+    // SAFETY: restoring the default disposition of a signal before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
-    match cli.command {
-        Cmd::Run(a) => {
-            let code = run(a)?;
-            std::process::exit(code);
+    let result = match cli.command {
+        Cmd::Run(a) => run(a),
+        Cmd::Show(a) => show::show(a).map(|()| 0),
+    };
+    match result {
+        Ok(code) => std::process::exit(code),
+        Err(e) => {
+            eprintln!("rotor: {e:#}");
+            std::process::exit(1);
         }
     }
 }
@@ -129,24 +148,8 @@ fn run(a: RunArgs) -> anyhow::Result<i32> {
         .with_writer(move || log_for_tracing.try_clone().expect("log file handle"))
         .try_init();
 
-    let token = uuid::Uuid::new_v4().simple().to_string();
-    let cfg = ServerConfig {
-        bind: ([127, 0, 0, 1], 0).into(),
-        db: db.clone(),
-        token: Some(token.clone()),
-        lease_ttl_ms: a.lease_ttl_ms,
-        ..ServerConfig::default()
-    };
-    let rt = tokio::runtime::Builder::new_multi_thread()
-        .worker_threads(2)
-        .enable_all()
-        .build()?;
-    let coordinator = rt.block_on(Coordinator::start(&cfg))?;
-    let url = format!("http://{}", coordinator.addr);
-    let (stop_tx, stop_rx) = tokio::sync::oneshot::channel::<()>();
-    let server = rt.spawn(coordinator.serve(async {
-        let _ = stop_rx.await;
-    }));
+    let local = Local::start(&db, a.lease_ttl_ms)?;
+    let (url, token) = (local.url.clone(), local.token.clone());
 
     let worker = worker_binary()?;
     let mut children = Vec::new();
@@ -175,15 +178,14 @@ fn run(a: RunArgs) -> anyhow::Result<i32> {
     // in the database, to be resumed.
     let interrupted = Arc::new(AtomicBool::new(false));
     let flag = interrupted.clone();
-    rt.spawn(async move {
+    local.rt.spawn(async move {
         if tokio::signal::ctrl_c().await.is_ok() {
             flag.store(true, Ordering::SeqCst);
         }
     });
     let result = drive(&url, &token, &spec, &a, &db, &interrupted);
     stop_workers(&mut children);
-    let _ = stop_tx.send(());
-    let _ = rt.block_on(server);
+    local.stop();
     result
 }
 
@@ -304,54 +306,4 @@ fn drive(
         println!("database: {}", db.display());
     }
     Ok(if status.state == "finished" { 0 } else { 1 })
-}
-
-fn print_table(spec: &StudySpec, designs: &[DesignRecord]) {
-    let names: Vec<&str> = spec
-        .design_variables
-        .iter()
-        .map(|v| v.name.as_str())
-        .collect();
-    let mut head = format!(
-        "{:>4} {:<13} {:<9} {:>5} {:>14}",
-        "k", "phase", "state", "feas", "objective"
-    );
-    for n in &names {
-        head.push_str(&format!(" {n:>12}"));
-    }
-    head.push_str(&format!(" {:>11}  {}", "max g", "of"));
-    println!("{head}");
-    for d in designs {
-        let mut line = format!(
-            "{:>4} {:<13} {:<9} {:>5} {:>14}",
-            d.index,
-            d.phase,
-            d.state,
-            d.feasible
-                .map(|f| if f { "yes" } else { "no" })
-                .unwrap_or("-"),
-            d.objective
-                .map(|f| format!("{f:.6e}"))
-                .unwrap_or_else(|| "-".into())
-        );
-        for n in &names {
-            line.push_str(&format!(
-                " {:>12.6}",
-                d.variables.get(*n).copied().unwrap_or(f64::NAN)
-            ));
-        }
-        // The most violated (or least satisfied) constraint, by name.
-        let worst = d
-            .constraints
-            .as_ref()
-            .and_then(|c| c.iter().max_by(|a, b| a.1.total_cmp(b.1)));
-        match worst {
-            Some((name, g)) => line.push_str(&format!(" {g:>11.3e}  {name}")),
-            None => line.push_str(&format!(" {:>11}", "-")),
-        }
-        println!("{line}");
-        if let Some(f) = &d.failure {
-            println!("       failed: {f}");
-        }
-    }
 }

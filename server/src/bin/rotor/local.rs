@@ -1,0 +1,51 @@
+//! A coordinator in this process, on a free local port: what `rotor run` and
+//! `rotor show` talk to over HTTP.
+
+use rotor_server::startup::{Coordinator, ServerConfig};
+use std::path::Path;
+
+/// A running in-process coordinator.
+pub struct Local {
+    pub rt: tokio::runtime::Runtime,
+    pub url: String,
+    pub token: String,
+    stop: tokio::sync::oneshot::Sender<()>,
+    server: tokio::task::JoinHandle<anyhow::Result<()>>,
+}
+
+impl Local {
+    /// Starts a coordinator on `db` (127.0.0.1, free port, a fresh random token).
+    pub fn start(db: &Path, lease_ttl_ms: u64) -> anyhow::Result<Self> {
+        let token = uuid::Uuid::new_v4().simple().to_string();
+        let cfg = ServerConfig {
+            bind: ([127, 0, 0, 1], 0).into(),
+            db: db.to_path_buf(),
+            token: Some(token.clone()),
+            lease_ttl_ms,
+            ..ServerConfig::default()
+        };
+        let rt = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(2)
+            .enable_all()
+            .build()?;
+        let coordinator = rt.block_on(Coordinator::start(&cfg))?;
+        let url = format!("http://{}", coordinator.addr);
+        let (stop, stop_rx) = tokio::sync::oneshot::channel::<()>();
+        let server = rt.spawn(coordinator.serve(async {
+            let _ = stop_rx.await;
+        }));
+        Ok(Self {
+            rt,
+            url,
+            token,
+            stop,
+            server,
+        })
+    }
+
+    /// Stops serving and closes the database.
+    pub fn stop(self) {
+        let _ = self.stop.send(());
+        let _ = self.rt.block_on(self.server);
+    }
+}

@@ -1,0 +1,88 @@
+//! `rotor show DB [--study ID] [--json | --csv]`: what a database holds, read
+//! through an in-process coordinator (no workers start, nothing is evaluated).
+//! Without `--study`, the list of studies and the designs of the newest.
+
+use anyhow::Context;
+use rotor_api::StudySpec;
+use rotor_api::client::{Client, DesignRecord, StudyStatus};
+use std::path::PathBuf;
+
+use crate::local::Local;
+use crate::table::print_table;
+
+#[derive(clap::Args)]
+pub struct ShowArgs {
+    /// The SQLite file of `rotor run` or `rotor-server`.
+    db: PathBuf,
+    /// The study to show (default: the newest).
+    #[arg(long)]
+    study: Option<String>,
+    /// The study's export as JSON (study, spec, designs with their evaluations).
+    #[arg(long, conflicts_with = "csv")]
+    json: bool,
+    /// The study's designs as CSV (one row per design, every constraint).
+    #[arg(long)]
+    csv: bool,
+}
+
+pub fn show(a: ShowArgs) -> anyhow::Result<()> {
+    anyhow::ensure!(a.db.is_file(), "no database at {}", a.db.display());
+    let local = Local::start(&a.db, 30_000)?;
+    let result = print(&a, &Client::new(&local.url, Some(local.token.clone())));
+    local.stop();
+    result
+}
+
+fn print(a: &ShowArgs, client: &Client) -> anyhow::Result<()> {
+    let studies: Vec<StudyStatus> = client
+        .get_json("/v1/studies")
+        .map_err(|e| anyhow::anyhow!("listing the studies: {e}"))?;
+    let Some(newest) = studies.last() else {
+        println!("{} holds no study", a.db.display());
+        return Ok(());
+    };
+    let id = a.study.clone().unwrap_or_else(|| newest.id.clone());
+    let export = |format: &str| format!("/v1/studies/{id}/export?format={format}");
+    if a.csv {
+        let text = client
+            .get_text(&export("csv"))
+            .map_err(|e| anyhow::anyhow!("study {id}: {e}"))?;
+        print!("{text}");
+        return Ok(());
+    }
+    let v: serde_json::Value = client
+        .get_json(&export("json"))
+        .map_err(|e| anyhow::anyhow!("study {id}: {e}"))?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    println!(
+        "{:<32}  {:<24} {:<10} {:>9}  best feasible",
+        "study", "name", "state", "designs"
+    );
+    for s in &studies {
+        println!(
+            "{:<32}  {:<24} {:<10} {:>9}  {}",
+            s.id,
+            s.name,
+            s.state,
+            format!(
+                "{}/{}",
+                s.designs_evaluated + s.designs_failed,
+                s.designs_total
+            ),
+            s.best_feasible
+                .as_ref()
+                .map(|b| format!("design {} ({:.6e})", b.index, b.objective))
+                .unwrap_or_else(|| "-".into())
+        );
+    }
+    let spec: StudySpec =
+        serde_json::from_value(v["spec"].clone()).context("the stored spec does not parse")?;
+    let designs: Vec<DesignRecord> =
+        serde_json::from_value(v["designs"].clone()).context("the stored designs do not parse")?;
+    println!("\nstudy {id} ({}):", spec.name);
+    print_table(&spec, &designs);
+    Ok(())
+}

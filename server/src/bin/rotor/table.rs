@@ -1,0 +1,56 @@
+//! The table of designs that `rotor run` and `rotor show` print.
+
+use rotor_api::StudySpec;
+use rotor_api::client::DesignRecord;
+
+/// One line per design: index, phase, state, feasibility, objective, the design
+/// variables and the largest constraint with its name.
+pub fn print_table(spec: &StudySpec, designs: &[DesignRecord]) {
+    let names: Vec<&str> = spec
+        .design_variables
+        .iter()
+        .map(|v| v.name.as_str())
+        .collect();
+    let mut head = format!(
+        "{:>4} {:<13} {:<9} {:>5} {:>14}",
+        "k", "phase", "state", "feas", "objective"
+    );
+    for n in &names {
+        head.push_str(&format!(" {n:>12}"));
+    }
+    head.push_str(&format!(" {:>11}  {}", "max g", "of"));
+    println!("{head}");
+    for d in designs {
+        let mut line = format!(
+            "{:>4} {:<13} {:<9} {:>5} {:>14}",
+            d.index,
+            d.phase,
+            d.state,
+            d.feasible
+                .map(|f| if f { "yes" } else { "no" })
+                .unwrap_or("-"),
+            d.objective
+                .map(|f| format!("{f:.6e}"))
+                .unwrap_or_else(|| "-".into())
+        );
+        for n in &names {
+            line.push_str(&format!(
+                " {:>12.6}",
+                d.variables.get(*n).copied().unwrap_or(f64::NAN)
+            ));
+        }
+        // The most violated (or least satisfied) constraint, by name.
+        let worst = d
+            .constraints
+            .as_ref()
+            .and_then(|c| c.iter().max_by(|a, b| a.1.total_cmp(b.1)));
+        match worst {
+            Some((name, g)) => line.push_str(&format!(" {g:>11.3e}  {name}")),
+            None => line.push_str(&format!(" {:>11}", "-")),
+        }
+        println!("{line}");
+        if let Some(f) = &d.failure {
+            println!("       failed: {f}");
+        }
+    }
+}
