@@ -113,7 +113,7 @@ pub fn lock_database(db: &std::path::Path) -> anyhow::Result<std::fs::File> {
             let mut pid = String::new();
             let _ = f.read_to_string(&mut pid);
             anyhow::bail!(
-                "database {} is in use by another coordinator (pid {}, lock {}): stop it, or give another --db",
+                "database {} is in use by another coordinator (pid {}, lock file {}): stop it first, or read it while it runs through its REST API (`rotor show --server URL`)",
                 db.display(),
                 pid.trim(),
                 path.display()

@@ -9,21 +9,20 @@
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
 use rotor_api::StudySpec;
 use rotor_api::client::{Client, StudyStatus};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Duration;
+use std::sync::atomic::AtomicBool;
 
 mod local;
+mod remote;
 mod show;
 mod table;
+mod watch;
 
 use local::Local;
-use table::print_table;
+use watch::{Watched, interrupt_flag, watch};
 
 #[derive(Parser)]
 #[command(version, about = "Design studies of hingeless-rotor blades")]
@@ -36,8 +35,12 @@ struct Cli {
 enum Cmd {
     /// Run a study file with a local coordinator and N local workers.
     Run(RunArgs),
-    /// Show the studies of a database and the designs of one (no workers run).
+    /// Show the studies of a database or a coordinator and the designs of one.
     Show(show::ShowArgs),
+    /// Submit a study file to a running coordinator (`--wait` follows it).
+    Submit(remote::SubmitArgs),
+    /// Validate a study file (`--json` prints the spec as the REST body).
+    Check(remote::CheckArgs),
 }
 
 #[derive(clap::Args)]
@@ -80,6 +83,8 @@ fn main() {
     let result = match cli.command {
         Cmd::Run(a) => run(a),
         Cmd::Show(a) => show::show(a).map(|()| 0),
+        Cmd::Submit(a) => remote::submit(a),
+        Cmd::Check(a) => remote::check(a),
     };
     match result {
         Ok(code) => std::process::exit(code),
@@ -115,12 +120,10 @@ fn stop_workers(children: &mut [Child]) {
 }
 
 fn run(a: RunArgs) -> anyhow::Result<i32> {
-    let text = std::fs::read_to_string(&a.study)
-        .with_context(|| format!("cannot read {}", a.study.display()))?;
-    let spec = match StudySpec::from_toml_str(&text) {
+    let spec = match remote::read_spec(&a.study)? {
         Ok(s) => s,
         Err(e) => {
-            eprintln!("{}: {e}", a.study.display());
+            eprintln!("{e}");
             return Ok(2);
         }
     };
@@ -176,13 +179,7 @@ fn run(a: RunArgs) -> anyhow::Result<i32> {
     // Ctrl-C: stop watching, let the workers finish their jobs (the terminal
     // signals them too), stop the coordinator cleanly; the study stays running
     // in the database, to be resumed.
-    let interrupted = Arc::new(AtomicBool::new(false));
-    let flag = interrupted.clone();
-    local.rt.spawn(async move {
-        if tokio::signal::ctrl_c().await.is_ok() {
-            flag.store(true, Ordering::SeqCst);
-        }
-    });
+    let interrupted = interrupt_flag();
     let result = drive(&url, &token, &spec, &a, &db, &interrupted);
     stop_workers(&mut children);
     local.stop();
@@ -238,72 +235,15 @@ fn drive(
                 .id
         }
     };
-    let bar = if a.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(spec.optimizer.max_designs as u64)
-    };
-    bar.set_style(ProgressStyle::with_template(
-        "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} designs  {msg}",
-    )?);
-    let status = loop {
-        let s = client
-            .study(&id)
-            .map_err(|e| anyhow::anyhow!("study status: {e}"))?;
-        bar.set_position((s.designs_evaluated + s.designs_failed) as u64);
-        let best = match &s.best_feasible {
-            Some(b) => format!("best {:.6e} (design {}, feasible)", b.objective, b.index),
-            None => "no feasible design yet".to_string(),
-        };
-        bar.set_message(format!(
-            "{}  {}  in flight {}",
-            s.phase, best, s.designs_in_flight
-        ));
-        if s.is_over() {
-            break s;
-        }
-        if interrupted.load(Ordering::SeqCst) {
-            bar.abandon();
+    let footer = format!("database: {}", db.display());
+    match watch(&client, &id, spec, a.quiet, a.json, interrupted, &footer)? {
+        Watched::Over(code) => Ok(code),
+        Watched::Interrupted => {
             eprintln!(
                 "interrupted: study {id} is left running in {}; run the same command again to resume it",
                 db.display()
             );
-            return Ok(130);
+            Ok(130)
         }
-        std::thread::sleep(Duration::from_millis(200));
-    };
-    bar.finish();
-    let designs = client
-        .designs(&id)
-        .map_err(|e| anyhow::anyhow!("designs: {e}"))?;
-    if a.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(
-                &serde_json::json!({"study": status, "designs": designs})
-            )?
-        );
-    } else {
-        print_table(spec, &designs);
-        println!();
-        println!(
-            "study {} {}: {}",
-            id,
-            status.state,
-            status
-                .finish_reason
-                .as_deref()
-                .or(status.error.as_deref())
-                .unwrap_or("")
-        );
-        match &status.best_feasible {
-            Some(b) => println!(
-                "best feasible design: {} objective {:.9e}",
-                b.index, b.objective
-            ),
-            None => println!("no feasible design"),
-        }
-        println!("database: {}", db.display());
     }
-    Ok(if status.state == "finished" { 0 } else { 1 })
 }

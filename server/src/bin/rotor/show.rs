@@ -1,6 +1,7 @@
 //! `rotor show DB [--study ID] [--json | --csv]`: what a database holds, read
-//! through an in-process coordinator (no workers start, nothing is evaluated).
-//! Without `--study`, the list of studies and the designs of the newest.
+//! through an in-process coordinator (no workers start, nothing is evaluated);
+//! `rotor show --server URL ...`: the same from a running coordinator. Without
+//! `--study`, the list of studies and the designs of the newest.
 
 use anyhow::Context;
 use rotor_api::StudySpec;
@@ -8,12 +9,20 @@ use rotor_api::client::{Client, DesignRecord, StudyStatus};
 use std::path::PathBuf;
 
 use crate::local::Local;
+use crate::remote::endpoint;
 use crate::table::print_table;
 
 #[derive(clap::Args)]
 pub struct ShowArgs {
-    /// The SQLite file of `rotor run` or `rotor-server`.
-    db: PathBuf,
+    /// The SQLite file of `rotor run` or `rotor-server` (stopped).
+    #[arg(required_unless_present = "server", conflicts_with = "server")]
+    db: Option<PathBuf>,
+    /// A running coordinator's URL instead of a database file.
+    #[arg(long)]
+    server: Option<String>,
+    /// With --server: bearer token, when reads need one (else env ROTOR_TOKEN).
+    #[arg(long)]
+    token: Option<String>,
     /// The study to show (default: the newest).
     #[arg(long)]
     study: Option<String>,
@@ -26,19 +35,27 @@ pub struct ShowArgs {
 }
 
 pub fn show(a: ShowArgs) -> anyhow::Result<()> {
-    anyhow::ensure!(a.db.is_file(), "no database at {}", a.db.display());
-    let local = Local::start(&a.db, 30_000)?;
-    let result = print(&a, &Client::new(&local.url, Some(local.token.clone())));
+    let Some(db) = &a.db else {
+        let client = endpoint(a.server.clone(), a.token.clone())?;
+        return print(&a, &client, a.server.as_deref().unwrap_or_default());
+    };
+    anyhow::ensure!(db.is_file(), "no database at {}", db.display());
+    let local = Local::start(db, 30_000)?;
+    let result = print(
+        &a,
+        &Client::new(&local.url, Some(local.token.clone())),
+        &db.display().to_string(),
+    );
     local.stop();
     result
 }
 
-fn print(a: &ShowArgs, client: &Client) -> anyhow::Result<()> {
+fn print(a: &ShowArgs, client: &Client, source: &str) -> anyhow::Result<()> {
     let studies: Vec<StudyStatus> = client
         .get_json("/v1/studies")
         .map_err(|e| anyhow::anyhow!("listing the studies: {e}"))?;
     let Some(newest) = studies.last() else {
-        println!("{} holds no study", a.db.display());
+        println!("{source} holds no study");
         return Ok(());
     };
     let id = a.study.clone().unwrap_or_else(|| newest.id.clone());
