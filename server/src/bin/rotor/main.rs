@@ -47,8 +47,9 @@ enum Cmd {
 struct RunArgs {
     /// The study file (TOML).
     study: PathBuf,
-    /// Worker processes to start.
-    #[arg(long, default_value_t = 2)]
+    /// Worker processes to start (1-64).
+    #[arg(long, default_value_t = 2,
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=64))]
     workers: usize,
     /// The SQLite file (default: STUDY.db next to the study file's name, in the
     /// current directory).
@@ -151,12 +152,12 @@ fn run(a: RunArgs) -> anyhow::Result<i32> {
         .with_writer(move || log_for_tracing.try_clone().expect("log file handle"))
         .try_init();
 
+    let worker = worker_binary()?;
     let local = Local::start(&db, a.lease_ttl_ms)?;
     let (url, token) = (local.url.clone(), local.token.clone());
 
-    let worker = worker_binary()?;
     let mut children = Vec::new();
-    for k in 0..a.workers.max(1) {
+    for k in 0..a.workers {
         let mut cmd = Command::new(&worker);
         cmd.arg("--server")
             .arg(&url)
@@ -170,10 +171,15 @@ fn run(a: RunArgs) -> anyhow::Result<i32> {
         if let Some(c) = &a.worker_config {
             cmd.arg("--config").arg(c);
         }
-        children.push(
-            cmd.spawn()
-                .with_context(|| format!("cannot start {}", worker.display()))?,
-        );
+        match cmd.spawn() {
+            Ok(c) => children.push(c),
+            Err(e) => {
+                // No orphans: the ones started would retry a vanished coordinator.
+                stop_workers(&mut children);
+                local.stop();
+                anyhow::bail!("cannot start {}: {e}", worker.display());
+            }
+        }
     }
 
     // Ctrl-C: stop watching, let the workers finish their jobs (the terminal
