@@ -241,7 +241,11 @@ fn drive(
                 .id
         }
     };
-    let footer = format!("database: {}", db.display());
+    let footer = format!(
+        "database: {} (read it back: rotor show {})",
+        db.display(),
+        db.display()
+    );
     match watch(&client, &id, spec, a.quiet, a.json, interrupted, &footer)? {
         Watched::Over(code) => Ok(code),
         Watched::Interrupted => {
