@@ -1,17 +1,19 @@
 //! `docs/study-file.md` documents every field of the study file, and nothing else.
 //!
 //! The known fields are read from specs, not from the doc: the three study files and
-//! two fragments below (every optional field and every enum alternative), each
-//! parsed by `StudySpec::from_toml_str` and serialized back to JSON and TOML values.
-//! Every leaf path must be the first cell of a row of one of the doc's field tables,
-//! every table path must appear in backticks, and every path in a first cell must be
-//! known. The TOML examples of the doc must parse, and the enum values must be listed
-//! in the rows of their fields.
+//! two fragments below, each parsed by `StudySpec::from_toml_str` and serialized back
+//! to JSON and TOML values, whose key paths are walked. That these specs hold every
+//! field and enum alternative the spec declares is itself checked, by asking serde:
+//! an unknown key (or variant) put into each table makes the parser list the fields
+//! (or variants) it expects. Then every leaf path must be the first cell of a row of
+//! one of the doc's field tables, every table path must appear in backticks, every
+//! first cell must be a known path, the string values of enums must be listed in
+//! their rows, and the TOML examples of the doc must parse.
 
 use std::collections::BTreeSet;
 
 use rotor_api::StudySpec;
-use rotor_api::study::{AnalysisChoice, SectionProperties, StartingSet, TfMethod, VariableTarget};
+use rotor_api::study::VariableTarget;
 
 const FILES: [&str; 3] = [
     "case1-soft-inplane.toml",
@@ -33,7 +35,20 @@ const NAME_KEY: &str = "<variable>";
 /// base's alternative instead of merging into it.
 const ENUM_TABLES: [&str; 3] = ["rotor.sections", "analysis", "optimizer.starting_set"];
 
-/// Every optional field present, on case 2 (move-limit schedule, given start).
+/// Every enum of the spec, by the path of its value.
+const ENUM_PATHS: [&str; 5] = [
+    "rotor.sections",
+    "analysis",
+    "optimizer.starting_set",
+    "design_variables[].target",
+    "constraints.t_f_method",
+];
+
+/// The key (or variant) the spec does not know, whose error lists what it knows.
+const PROBE: &str = "zz_probe";
+
+/// The optional fields the study files leave out, on case 2 (move-limit schedule,
+/// given start).
 const FULL_TUNED_GIVEN: &str = r#"
 description = "every optional field"
 [rotor]
@@ -58,6 +73,8 @@ x_i = [0.0, 0.0]
 x_a = [0.0, 0.0]
 k_m1 = [0.0, 0.0]
 k_m2 = [0.25, 0.25]
+[constraints]
+t_f_method = "four_state"
 [analysis.external]
 command = "my-code"
 constraints = 3
@@ -152,28 +169,39 @@ fn coverage_specs() -> Vec<(String, StudySpec)> {
     specs
 }
 
-#[derive(Default)]
+#[derive(Default, Debug, PartialEq)]
 struct Paths {
     /// Scalars and arrays of scalars.
     leaves: BTreeSet<String>,
-    /// Tables and arrays of tables.
+    /// Tables and arrays of tables (not their elements).
     tables: BTreeSet<String>,
+    /// Where a struct sits, elements of arrays included: the tables a key can be
+    /// added to (not the enums' and the name maps).
+    structs: BTreeSet<String>,
+    /// (path, value) of the string leaves.
+    strings: BTreeSet<(String, String)>,
+}
+
+impl Paths {
+    fn knows(&self, path: &str) -> bool {
+        self.leaves.contains(path) || self.tables.contains(path)
+    }
+
+    fn extend(&mut self, other: Paths) {
+        self.leaves.extend(other.leaves);
+        self.tables.extend(other.tables);
+        self.structs.extend(other.structs);
+        self.strings.extend(other.strings);
+    }
 }
 
 fn walk_json(path: &str, v: &serde_json::Value, out: &mut Paths) {
     use serde_json::Value;
     match v {
         Value::Object(m) => {
-            if !path.is_empty() && !path.ends_with("[]") {
-                out.tables.insert(path.to_string());
-            }
+            table_at(path, out);
             for (k, x) in m {
-                let key = if NAME_MAPS.contains(&path) {
-                    NAME_KEY
-                } else {
-                    k
-                };
-                walk_json(&join(path, key), x, out);
+                walk_json(&join(path, key_of(path, k)), x, out);
             }
         }
         Value::Array(a) if a.iter().any(Value::is_object) => {
@@ -182,9 +210,8 @@ fn walk_json(path: &str, v: &serde_json::Value, out: &mut Paths) {
                 walk_json(&format!("{path}[]"), x, out);
             }
         }
-        _ => {
-            out.leaves.insert(path.to_string());
-        }
+        Value::String(s) => leaf_at(path, Some(s), out),
+        _ => leaf_at(path, None, out),
     }
 }
 
@@ -192,16 +219,9 @@ fn walk_toml(path: &str, v: &toml::Value, out: &mut Paths) {
     use toml::Value;
     match v {
         Value::Table(m) => {
-            if !path.is_empty() && !path.ends_with("[]") {
-                out.tables.insert(path.to_string());
-            }
+            table_at(path, out);
             for (k, x) in m {
-                let key = if NAME_MAPS.contains(&path) {
-                    NAME_KEY
-                } else {
-                    k
-                };
-                walk_toml(&join(path, key), x, out);
+                walk_toml(&join(path, key_of(path, k)), x, out);
             }
         }
         Value::Array(a) if a.iter().any(Value::is_table) => {
@@ -210,32 +230,148 @@ fn walk_toml(path: &str, v: &toml::Value, out: &mut Paths) {
                 walk_toml(&format!("{path}[]"), x, out);
             }
         }
-        _ => {
-            out.leaves.insert(path.to_string());
-        }
+        Value::String(s) => leaf_at(path, Some(s), out),
+        _ => leaf_at(path, None, out),
     }
+}
+
+fn key_of<'a>(path: &str, key: &'a str) -> &'a str {
+    if NAME_MAPS.contains(&path) {
+        NAME_KEY
+    } else {
+        key
+    }
+}
+
+fn table_at(path: &str, out: &mut Paths) {
+    if !path.is_empty() && !path.ends_with("[]") {
+        out.tables.insert(path.to_string());
+    }
+    let element = path.replace("[]", "");
+    if !NAME_MAPS.contains(&path) && !ENUM_PATHS.iter().any(|e| e.replace("[]", "") == element) {
+        out.structs.insert(path.to_string());
+    }
+}
+
+fn leaf_at(path: &str, s: Option<&String>, out: &mut Paths) {
+    out.leaves.insert(path.to_string());
+    if let Some(s) = s {
+        out.strings.insert((path.to_string(), s.clone()));
+    }
+}
+
+fn paths_of(name: &str, s: &StudySpec) -> Paths {
+    let mut j = Paths::default();
+    walk_json("", &serde_json::to_value(s).unwrap(), &mut j);
+    let mut t = Paths::default();
+    walk_toml("", &toml::Value::try_from(s).unwrap(), &mut t);
+    assert_eq!(j, t, "{name}: JSON and TOML paths differ");
+    t
 }
 
 /// The paths of the specs, the same whether serialized to JSON or to TOML.
 fn spec_paths(specs: &[(String, StudySpec)]) -> Paths {
     let mut all = Paths::default();
     for (name, s) in specs {
-        let mut j = Paths::default();
-        walk_json("", &serde_json::to_value(s).unwrap(), &mut j);
-        let mut t = Paths::default();
-        walk_toml("", &toml::Value::try_from(s).unwrap(), &mut t);
-        assert_eq!(
-            j.leaves, t.leaves,
-            "{name}: JSON and TOML leaf paths differ"
-        );
-        assert_eq!(
-            j.tables, t.tables,
-            "{name}: JSON and TOML table paths differ"
-        );
-        all.leaves.extend(j.leaves);
-        all.tables.extend(j.tables);
+        all.extend(paths_of(name, s));
     }
     all
+}
+
+/// The value at `path` (`a.b[].c`, first element of each array) in `t`.
+fn value_at<'a>(t: &'a mut toml::Table, path: &str) -> Option<&'a mut toml::Value> {
+    let mut segments = path.split('.');
+    let first = segments.next()?;
+    let mut v = element(t.get_mut(first.trim_end_matches("[]"))?, first)?;
+    for seg in segments {
+        let next = v.as_table_mut()?.get_mut(seg.trim_end_matches("[]"))?;
+        v = element(next, seg)?;
+    }
+    Some(v)
+}
+
+fn element<'a>(v: &'a mut toml::Value, segment: &str) -> Option<&'a mut toml::Value> {
+    if segment.ends_with("[]") {
+        v.as_array_mut()?.first_mut()
+    } else {
+        Some(v)
+    }
+}
+
+/// What the parser expects instead of `PROBE` in `t`: the names in backticks after
+/// "expected" in its error.
+fn expected(t: toml::Table, what: &str) -> Vec<String> {
+    let text = toml::to_string(&t).unwrap();
+    let e = StudySpec::from_toml_str(&text).expect_err(what);
+    let unknown = [
+        format!("unknown field `{PROBE}`, expected"),
+        format!("unknown variant `{PROBE}`, expected"),
+    ];
+    assert!(
+        unknown.iter().any(|u| e.message.starts_with(u.as_str())),
+        "{what}: {e}"
+    );
+    let (_, list) = e.message.split_once("expected").unwrap();
+    code_spans(list).into_iter().map(str::to_string).collect()
+}
+
+/// Every field and enum alternative the spec declares at the places the `specs`
+/// reach, as paths (enum alternatives as `path = "variant"`).
+fn declared(specs: &[(String, StudySpec)]) -> BTreeSet<String> {
+    let mut out = BTreeSet::new();
+    for (name, s) in specs {
+        let t = toml::Table::try_from(s).unwrap();
+        for st in &paths_of(name, s).structs {
+            let mut probe = t.clone();
+            let table = if st.is_empty() {
+                &mut probe
+            } else {
+                value_at(&mut probe, st).unwrap().as_table_mut().unwrap()
+            };
+            table.insert(PROBE.into(), toml::Value::Integer(0));
+            for f in expected(probe, &format!("{name}, key added to `{st}`")) {
+                out.insert(join(st, &f));
+            }
+        }
+        for e in ENUM_PATHS {
+            let mut probe = t.clone();
+            let Some(v) = value_at(&mut probe, e) else {
+                continue;
+            };
+            *v = toml::Value::String(PROBE.into());
+            for variant in expected(probe, &format!("{name}, variant set at `{e}`")) {
+                out.insert(format!("{e} = \"{variant}\""));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn coverage_specs_hold_every_field_and_alternative() {
+    let specs = coverage_specs();
+    let paths = spec_paths(&specs);
+    let declared = declared(&specs);
+    assert!(
+        declared.contains("rotor.sections.tuned.k_m2"),
+        "{declared:?}"
+    );
+    assert!(declared.contains("design_variables[].target = \"x_i_at\""));
+    let missing: Vec<&String> = declared
+        .iter()
+        .filter(|d| match d.split_once(" = ") {
+            None => !paths.knows(d),
+            Some((p, v)) => {
+                let v = v.trim_matches('"');
+                !paths.tables.contains(&join(p, v))
+                    && !paths.strings.contains(&(p.to_string(), v.to_string()))
+            }
+        })
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "declared by the spec but in no coverage spec (add them to a fragment here, then to the doc): {missing:?}"
+    );
 }
 
 /// Backticked spans of `text`.
@@ -333,88 +469,27 @@ fn the_checks_report_a_removed_row_and_an_invented_one() {
 }
 
 #[test]
-fn coverage_specs_hold_every_enum_alternative() {
-    // Exhaustive matches: a new variant does not compile until it is added here (and
-    // to the doc, by `enum_values_are_listed_in_their_rows`).
-    let specs = coverage_specs();
-    let mut seen = BTreeSet::new();
-    for (_, s) in &specs {
-        seen.insert(match s.rotor.sections {
-            SectionProperties::Tuned(_) => "tuned",
-            SectionProperties::Distribution(_) => "distribution",
-        });
-        seen.insert(match s.analysis {
-            AnalysisChoice::Builtin => "builtin",
-            AnalysisChoice::External(_) => "external analysis",
-        });
-        seen.insert(match s.optimizer.starting_set {
-            StartingSet::Given(_) => "given",
-            StartingSet::Generated(_) => "generated",
-        });
-    }
-    assert_eq!(seen.len(), 6, "{seen:?}");
-}
-
-fn all_targets() -> Vec<VariableTarget> {
-    use VariableTarget::*;
-    let all = vec![GjScale, XI, XA, GjScaleAt, XIAt, External];
-    for t in &all {
-        match t {
-            GjScale | XI | XA | GjScaleAt | XIAt | External => {}
-        }
-    }
-    all
-}
-
-fn all_tf_methods() -> Vec<TfMethod> {
-    let all = vec![TfMethod::ShortPeriod, TfMethod::FourState];
-    for m in &all {
-        match m {
-            TfMethod::ShortPeriod | TfMethod::FourState => {}
-        }
-    }
-    all
-}
-
-fn wire_name<T: serde::Serialize>(v: T) -> String {
-    serde_json::to_value(v)
-        .unwrap()
-        .as_str()
-        .unwrap()
-        .to_string()
-}
-
-#[test]
 fn enum_values_are_listed_in_their_rows() {
     let rows = field_rows(&doc());
-    let row = |path: &str| -> String {
-        rows.iter()
-            .find(|(p, _)| p == path)
-            .map(|(_, r)| r.clone())
-            .unwrap_or_else(|| panic!("no row for `{path}`"))
-    };
-    let lists: [(&str, Vec<String>); 3] = [
-        (
-            "design_variables[].target",
-            all_targets().into_iter().map(wire_name).collect(),
-        ),
-        (
-            "constraints.t_f_method",
-            all_tf_methods().into_iter().map(wire_name).collect(),
-        ),
-        ("analysis", vec![wire_name(AnalysisChoice::Builtin)]),
-    ];
-    for (path, values) in lists {
-        let r = row(path);
-        let spans = code_spans(&r);
-        for v in values {
-            let quoted = format!("\"{v}\"");
-            assert!(
-                spans.contains(&quoted.as_str()),
-                "the row of `{path}` does not list `{quoted}`: {r}"
-            );
+    let paths = spec_paths(&coverage_specs());
+    let mut listed = 0;
+    for (path, value) in &paths.strings {
+        if !ENUM_PATHS.contains(&path.as_str()) {
+            continue;
         }
+        let (_, r) = rows
+            .iter()
+            .find(|(p, _)| p == path)
+            .unwrap_or_else(|| panic!("no row for `{path}`"));
+        let quoted = format!("\"{value}\"");
+        assert!(
+            code_spans(r).contains(&quoted.as_str()),
+            "the row of `{path}` does not list `{quoted}`: {r}"
+        );
+        listed += 1;
     }
+    // Six targets, two T_F methods, "builtin".
+    assert_eq!(listed, 9);
 }
 
 #[test]
