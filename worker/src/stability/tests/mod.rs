@@ -6,6 +6,7 @@ mod deformed_state;
 mod hover;
 mod integrator;
 mod lag2;
+mod lag_damping;
 mod lock_in;
 mod report;
 mod rigid_flap;
