@@ -120,3 +120,50 @@ pub fn elastic_jacobian(model: &RotorModel, q: &[f64], theta: f64) -> DMatrix<f6
     }
     j
 }
+
+/// The baseline blade (soft in-plane) reduced to its first mode of `kind`, with
+/// the rotor parameters and sections adjusted by `adjust`: the one-mode models
+/// of the strip-theory checks.
+pub fn single_mode_model(
+    kind: crate::blade::ModeKind,
+    adjust: impl FnOnce(&mut RotorParams, &mut crate::blade::BladeProperties),
+) -> RotorModel {
+    let full = baseline_model(0.73);
+    let basis = full.basis.single_mode(kind).expect("the mode exists");
+    let (mut rotor, mut blade) = (full.rotor, full.blade.clone());
+    adjust(&mut rotor, &mut blade);
+    RotorModel::new(basis, blade, rotor, 3)
+}
+
+/// ∫₀¹ f dr by the composite Simpson rule on `n` (even) intervals: a quadrature
+/// independent of the rotor's Gauss points.
+pub fn simpson(f: impl Fn(f64) -> f64, n: usize) -> f64 {
+    let h = 1.0 / n as f64;
+    let mut s = f(0.0) + f(1.0);
+    for i in 1..n {
+        s += f(i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    s * h / 3.0
+}
+
+/// (ζ, ω) per rev of the only mode of a one-mode `model` about `state`, checked
+/// to be labelled `kind`.
+pub fn single_exponent(
+    model: &RotorModel,
+    state: &PeriodicState,
+    cond: &Conditions,
+    kind: crate::blade::ModeKind,
+) -> (f64, f64) {
+    let r = crate::stability::stability(
+        model,
+        state,
+        cond,
+        &crate::stability::references(&model.basis),
+        1.0,
+        &crate::stability::StabilityOptions::default(),
+    )
+    .expect("stability");
+    let e = &r.exponents[0];
+    assert_eq!(e.kind, kind);
+    (e.real_per_rev, e.imag_per_rev)
+}

@@ -17,43 +17,18 @@
 //! mode shape, independent of the rotor's Gauss points. The steady deflection
 //! (the blade lags under drag) changes U_T only at second order in v₀', ~1e-6 here.
 
-use super::common::baseline_model;
+use super::common::{simpson, single_exponent, single_mode_model};
 use crate::blade::ModeKind;
 use crate::rotor::{Conditions, Controls, Numerics, RotorModel, periodic_response};
-use crate::stability::{StabilityOptions, references, stability};
 
 fn lag_only(profile_drag: f64) -> RotorModel {
-    let full = baseline_model(0.73);
-    let b = full.basis.single_mode(ModeKind::Lag).unwrap();
-    let mut rotor = full.rotor;
-    rotor.profile_drag = profile_drag;
-    RotorModel::new(b, full.blade.clone(), rotor, 3)
-}
-
-fn simpson(f: impl Fn(f64) -> f64, n: usize) -> f64 {
-    let h = 1.0 / n as f64;
-    let mut s = f(0.0) + f(1.0);
-    for i in 1..n {
-        s += f(i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
-    }
-    s * h / 3.0
+    single_mode_model(ModeKind::Lag, |rotor, _| rotor.profile_drag = profile_drag)
 }
 
 /// The Floquet exponent of the lag mode about its periodic (here steady) response.
 fn exponent(model: &RotorModel, cond: &Conditions) -> (f64, f64) {
     let response = periodic_response(model, cond, &Numerics::default(), None).unwrap();
-    let r = stability(
-        model,
-        &response.state,
-        cond,
-        &references(&model.basis),
-        1.0,
-        &StabilityOptions::default(),
-    )
-    .unwrap();
-    let e = &r.exponents[0];
-    assert_eq!(e.kind, ModeKind::Lag);
-    (e.real_per_rev, e.imag_per_rev)
+    single_exponent(model, &response.state, cond, ModeKind::Lag)
 }
 
 /// Measured, at θ₀ = 8°, λ = 0.05, c_d0 = 0.01: ζ = −0.0043292/rev at 0.726/rev,

@@ -22,10 +22,9 @@
 //! an AC behind does the opposite. K (elastic and propeller) is not needed: it
 //! cancels against the x_A = 0 run, |s|² = (K − k a x_A I₂)/M.
 
-use super::common::baseline_model;
+use super::common::{simpson, single_exponent, single_mode_model};
 use crate::blade::ModeKind;
 use crate::rotor::{Conditions, PeriodicState, RotorModel};
-use crate::stability::{StabilityOptions, references, stability};
 
 fn torsion_only(pitch_rate_moment: f64) -> RotorModel {
     torsion_only_with_ac(pitch_rate_moment, 0.0)
@@ -34,41 +33,23 @@ fn torsion_only(pitch_rate_moment: f64) -> RotorModel {
 /// The same with the aerodynamic centre `x_a` (by R) ahead of the elastic axis.
 /// x_A is aerodynamic only, so the mode (computed at zero offsets) stays exact.
 fn torsion_only_with_ac(pitch_rate_moment: f64, x_a: f64) -> RotorModel {
-    let full = baseline_model(0.73);
-    let b = full.basis.single_mode(ModeKind::Torsion).unwrap();
-    let mut rotor = full.rotor;
-    rotor.profile_drag = 0.0;
-    rotor.pitch_rate_moment = pitch_rate_moment;
-    let mut blade = full.blade.clone();
-    for s in &mut blade.sections {
-        s.x_a = x_a;
-    }
-    RotorModel::new(b, blade, rotor, 3)
+    single_mode_model(ModeKind::Torsion, |rotor, blade| {
+        rotor.profile_drag = 0.0;
+        rotor.pitch_rate_moment = pitch_rate_moment;
+        for s in &mut blade.sections {
+            s.x_a = x_a;
+        }
+    })
 }
 
-fn simpson(f: impl Fn(f64) -> f64, n: usize) -> f64 {
-    let h = 1.0 / n as f64;
-    let mut s = f(0.0) + f(1.0);
-    for i in 1..n {
-        s += f(i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
-    }
-    s * h / 3.0
-}
-
+/// About the trivial solution q ≡ 0 of hover with no pitch and no inflow.
 fn exponent(model: &RotorModel) -> (f64, f64) {
-    let state = PeriodicState::zeros(1, 4);
-    let r = stability(
+    single_exponent(
         model,
-        &state,
+        &PeriodicState::zeros(1, 4),
         &Conditions::default(),
-        &references(&model.basis),
-        1.0,
-        &StabilityOptions::default(),
+        ModeKind::Torsion,
     )
-    .unwrap();
-    let e = &r.exponents[0];
-    assert_eq!(e.kind, ModeKind::Torsion);
-    (e.real_per_rev, e.imag_per_rev)
 }
 
 /// Measured: ζ = −0.6436 per rev at 3.13/rev for C_m,θ̇ = −π/4 (damping ratio 0.2),
