@@ -1,7 +1,8 @@
 //! Case 1 of the paper through the service with the built-in analysis: `rotor run
 //! studies/case1-soft-inplane.toml` with 1 and with 2 workers gives the same designs
 //! and evaluations bit for bit, and the final design is feasible with a phugoid real
-//! part below the baseline's (issue 8; README "Case 1 today").
+//! part below the baseline's (issue 8; README "Case 1 today"); `rotor plot` draws
+//! its histories.
 
 use rotor_api::client::DesignRecord;
 use rotor_e2e::binaries;
@@ -29,9 +30,45 @@ fn rotor_run(workers: usize) -> (serde_json::Value, Vec<DesignRecord>) {
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "rotor run: {}\n{stdout}", out.status);
+    check_plots(&db, &dir.path().join("plots"));
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     let designs = serde_json::from_value(v["designs"].clone()).unwrap();
     (v["study"].clone(), designs)
+}
+
+/// `rotor plot` on the database: the paper's figures, each an SVG holding its
+/// series (T_F, both lag modes, both root loads, both flight modes).
+fn check_plots(db: &std::path::Path, out: &std::path::Path) {
+    let run = Command::new(&binaries().rotor)
+        .arg("plot")
+        .arg(db)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    for (file, series) in [
+        ("objective.svg", &["objective"][..]),
+        ("variables.svg", &["gj", "x_i", "x_a"]),
+        ("constraints.svg", &["t_f", "zeta_1", "root_torsion"]),
+        ("t_f.svg", &["T_F", "limit"]),
+        ("lag_modes.svg", &["lag 1", "lag 2"]),
+        ("root_loads.svg", &["flap bending", "torsion"]),
+        (
+            "poles.svg",
+            &["short period, feasible", "phugoid, infeasible"],
+        ),
+    ] {
+        let svg = std::fs::read_to_string(out.join(file)).unwrap();
+        assert!(svg.starts_with("<svg"), "{file}");
+        for name in series {
+            assert!(svg.contains(name), "{file} lacks {name}");
+        }
+    }
 }
 
 #[test]

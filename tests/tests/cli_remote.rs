@@ -1,7 +1,8 @@
 //! The `rotor` client commands against a real coordinator and worker processes:
 //! `check` validates a study file (exit 2 naming the field), `submit` without a
 //! token is refused with the coordinator's 401, `submit --wait` follows the study
-//! to its end, and `show --server` reads the same designs back.
+//! to its end, `show --server` reads the same designs back and `plot --server`
+//! draws them.
 
 use rotor_api::client::DesignRecord;
 use rotor_e2e::{Server, Worker, analytic_study, binaries, fingerprint, write_worker_config};
@@ -84,6 +85,26 @@ fn submit_wait_and_show_against_a_running_coordinator() {
     assert_eq!(fingerprint(&shown), fingerprint(&designs));
     let out = rotor(&["show", "--server", &server.url]);
     assert!(text(&out.stdout).contains(&id), "{}", text(&out.stdout));
+
+    // `plot` from the coordinator: an external analysis has no built-in
+    // diagnostics, so only the generic histories are drawn.
+    let plots = dir.path().join("plots");
+    let out = rotor(&[
+        "plot",
+        "--server",
+        &server.url,
+        "--study",
+        &id,
+        "--out",
+        plots.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let mut files: Vec<String> = std::fs::read_dir(&plots)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    files.sort();
+    assert_eq!(files, ["constraints.svg", "objective.svg", "variables.svg"]);
 
     // The running coordinator holds its database: `show DB` says so.
     let db = dir.path().join("remote.db");

@@ -16,6 +16,7 @@ use std::process::{Child, Command, Stdio};
 use std::sync::atomic::AtomicBool;
 
 mod local;
+mod plot;
 mod remote;
 mod show;
 mod table;
@@ -41,6 +42,8 @@ enum Cmd {
     Submit(remote::SubmitArgs),
     /// Validate a study file (`--json` prints the spec as the REST body).
     Check(remote::CheckArgs),
+    /// Plot a study's iteration histories as SVG (the paper's Figs. 2-8).
+    Plot(plot::PlotArgs),
 }
 
 #[derive(clap::Args)]
@@ -86,6 +89,7 @@ fn main() {
         Cmd::Show(a) => show::show(a).map(|()| 0),
         Cmd::Submit(a) => remote::submit(a),
         Cmd::Check(a) => remote::check(a),
+        Cmd::Plot(a) => plot::plot(a).map(|()| 0),
     };
     match result {
         Ok(code) => std::process::exit(code),
