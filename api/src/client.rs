@@ -8,7 +8,8 @@ use std::time::Duration;
 
 use crate::error::ErrorBody;
 use crate::jobs::{
-    Heartbeat, JobFailure, JobResult, Lease, LeaseBatch, LeaseRenewal, LeaseRequest,
+    CompletionAnswer, Heartbeat, JobFailure, JobResult, Lease, LeaseBatch, LeaseRenewal,
+    LeaseRequest,
 };
 use crate::study::StudySpec;
 
@@ -312,6 +313,27 @@ impl Client {
     pub fn complete(&self, r: &JobResult) -> Result<serde_json::Value, ClientError> {
         self.post(&format!("/v1/jobs/{}/complete", r.job_id), r)?
             .ok_or_else(|| ClientError::Decode("empty answer".into()))
+    }
+
+    /// Posts several jobs' outputs in one request (`POST /v1/jobs/complete`); the
+    /// answer has one item per result, in order, each accepted or refused on its own.
+    pub fn complete_batch(&self, results: &[JobResult]) -> Result<CompletionAnswer, ClientError> {
+        // `CompletionBatch`'s shape, without cloning the outputs.
+        #[derive(Serialize)]
+        struct Borrowed<'a> {
+            results: &'a [JobResult],
+        }
+        let answer: CompletionAnswer = self
+            .post("/v1/jobs/complete", &Borrowed { results })?
+            .ok_or_else(|| ClientError::Decode("empty answer".into()))?;
+        if answer.results.len() != results.len() {
+            return Err(ClientError::Decode(format!(
+                "{} answers for {} results",
+                answer.results.len(),
+                results.len()
+            )));
+        }
+        Ok(answer)
     }
 
     /// Reports a job that could not be completed.

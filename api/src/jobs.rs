@@ -2,7 +2,8 @@
 //!
 //! A worker sends a [`LeaseRequest`] and receives a [`Lease`] (or nothing); while it
 //! works it sends [`Heartbeat`]s and gets a [`LeaseRenewal`]; it ends with a
-//! [`JobResult`] or a [`JobFailure`]. Expiry is by the coordinator's clock.
+//! [`JobResult`] or a [`JobFailure`]; several results may travel together as a
+//! [`CompletionBatch`]. Expiry is by the coordinator's clock.
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -181,4 +182,64 @@ pub struct JobFailure {
     /// that does not converge for this design); true for crashes and timeouts.
     #[serde(default)]
     pub retryable: bool,
+}
+
+/// The most results one `POST /v1/jobs/complete` may carry ([`CompletionBatch`]).
+pub const MAX_RESULTS_PER_BATCH: usize = 64;
+
+/// `POST /v1/jobs/complete` body: several finished jobs' results in one request.
+///
+/// Each result is judged on its own (its lease, its job) exactly as
+/// `POST /v1/jobs/{id}/complete` would judge it; a refused one changes nothing and
+/// does not stop the others.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CompletionBatch {
+    /// 1 to [`MAX_RESULTS_PER_BATCH`] results.
+    pub results: Vec<JobResult>,
+}
+
+/// How one result of a [`CompletionBatch`] was taken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CompletionStatus {
+    /// Stored now.
+    Accepted,
+    /// The same lease had already completed the job; nothing changed.
+    AlreadyCompleted,
+    /// The lease expired, was requeued, or is another worker's; nothing changed
+    /// (the single-job route answers 410).
+    LeaseExpired,
+    /// The job was cancelled (its study ended or its design failed); drop it (409).
+    Conflict,
+    /// No such job (404).
+    NotFound,
+}
+
+impl CompletionStatus {
+    /// Whether the coordinator holds this result (now or from before).
+    pub fn is_stored(self) -> bool {
+        matches!(self, Self::Accepted | Self::AlreadyCompleted)
+    }
+}
+
+/// The answer about one result of a [`CompletionBatch`].
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CompletionItem {
+    /// The job the result was for.
+    pub job_id: JobId,
+    /// How it was taken.
+    pub status: CompletionStatus,
+    /// Why it was refused, for a person (absent when stored).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub message: Option<String>,
+}
+
+/// The answer to a [`CompletionBatch`]: one item per result, in the request's order.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CompletionAnswer {
+    /// One per result of the batch, same order.
+    pub results: Vec<CompletionItem>,
 }

@@ -12,8 +12,9 @@ pub mod study;
 pub use design::{ConstraintValue, Design, DesignPhase, Evaluation};
 pub use error::{ErrorBody, ErrorDetail, SpecError};
 pub use jobs::{
-    Heartbeat, Job, JobFailure, JobId, JobKind, JobResult, Lease, LeaseBatch, LeaseId,
-    LeaseRenewal, LeaseRequest, MAX_JOBS_PER_LEASE, StudyId, WorkerId,
+    CompletionAnswer, CompletionBatch, CompletionItem, CompletionStatus, Heartbeat, Job,
+    JobFailure, JobId, JobKind, JobResult, Lease, LeaseBatch, LeaseId, LeaseRenewal, LeaseRequest,
+    MAX_JOBS_PER_LEASE, MAX_RESULTS_PER_BATCH, StudyId, WorkerId,
 };
 pub use recipe::{JobInput, PERTURBATIONS, Stage, StageNode, job_graph};
 pub use study::StudySpec;

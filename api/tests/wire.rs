@@ -1,8 +1,9 @@
 //! The wire types' JSON shapes, as the coordinator and workers will exchange them.
 
 use rotor_api::{
-    ConstraintValue, Design, DesignPhase, ErrorBody, Evaluation, Heartbeat, Job, JobFailure,
-    JobKind, JobResult, Lease, LeaseBatch, LeaseRenewal, LeaseRequest,
+    CompletionAnswer, CompletionBatch, CompletionItem, CompletionStatus, ConstraintValue, Design,
+    DesignPhase, ErrorBody, Evaluation, Heartbeat, Job, JobFailure, JobKind, JobResult, Lease,
+    LeaseBatch, LeaseRenewal, LeaseRequest,
 };
 use serde_json::json;
 
@@ -92,6 +93,52 @@ fn jobs_and_leases_have_the_documented_shape() {
         retryable: false,
     });
     assert_eq!(f["retryable"], false);
+}
+
+#[test]
+fn completion_batches_have_the_documented_shape() {
+    let r = JobResult {
+        lease_id: "l-9".into(),
+        job_id: "j-7".into(),
+        worker_id: "w-1".into(),
+        output: json!({"objective": 1.5}),
+    };
+    let b = round_trip(&CompletionBatch {
+        results: vec![r.clone(), r],
+    });
+    assert_eq!(b["results"][1]["job_id"], "j-7");
+    let a = round_trip(&CompletionAnswer {
+        results: vec![
+            CompletionItem {
+                job_id: "j-7".into(),
+                status: CompletionStatus::Accepted,
+                message: None,
+            },
+            CompletionItem {
+                job_id: "j-8".into(),
+                status: CompletionStatus::LeaseExpired,
+                message: Some("lease l-3 expired".into()),
+            },
+        ],
+    });
+    assert_eq!(
+        a["results"][0],
+        json!({"job_id": "j-7", "status": "accepted"})
+    );
+    assert_eq!(a["results"][1]["status"], "lease_expired");
+    let all: Vec<CompletionStatus> = serde_json::from_value(json!([
+        "accepted",
+        "already_completed",
+        "lease_expired",
+        "conflict",
+        "not_found"
+    ]))
+    .unwrap();
+    let stored: Vec<bool> = all.iter().map(|s| s.is_stored()).collect();
+    assert_eq!(stored, [true, true, false, false, false]);
+    let e =
+        serde_json::from_value::<CompletionBatch>(json!({"results": [], "more": 1})).unwrap_err();
+    assert!(e.to_string().contains("unknown field `more`"), "{e}");
 }
 
 #[test]

@@ -16,6 +16,7 @@ const EXPECTED: &[(&str, &str)] = &[
     ("get", "/v1/studies/{id}/export"),
     ("get", "/v1/studies/{id}/iterations"),
     ("post", "/v1/jobs/lease"),
+    ("post", "/v1/jobs/complete"),
     ("post", "/v1/jobs/{id}/complete"),
     ("post", "/v1/jobs/{id}/fail"),
     ("post", "/v1/jobs/{id}/heartbeat"),

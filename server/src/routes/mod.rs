@@ -101,6 +101,7 @@ pub fn api_routes(app: &Arc<App>) -> (Router<Arc<App>>, utoipa::openapi::OpenApi
         .routes(routes!(workers::lease))
         .routes(routes!(workers::heartbeat))
         .routes(routes!(workers::complete))
+        .routes(routes!(workers::complete_batch))
         .routes(routes!(workers::fail))
         .route_layer(DefaultBodyLimit::max(app.max_result_bytes))
         .route_layer(auth.clone());

@@ -4,14 +4,17 @@ use axum::Json;
 use axum::extract::{Path, Query, State};
 use axum::http::StatusCode;
 use axum::response::{IntoResponse, Response};
-use rotor_api::{Heartbeat, JobFailure, JobResult, LeaseBatch, LeaseRequest, MAX_JOBS_PER_LEASE};
+use rotor_api::{
+    CompletionAnswer, CompletionBatch, CompletionItem, CompletionStatus, Heartbeat, JobFailure,
+    JobResult, LeaseBatch, LeaseRequest, MAX_JOBS_PER_LEASE, MAX_RESULTS_PER_BATCH,
+};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 use std::time::Duration;
 
 use super::App;
 use super::error::{ApiError, JsonBody};
-use crate::scheduler::CompleteStatus;
+use crate::scheduler::{CompleteStatus, SchedError};
 
 /// Long-poll wait.
 #[derive(Debug, Deserialize, utoipa::IntoParams)]
@@ -111,6 +114,55 @@ pub async fn complete(
         .await
         .map_err(ApiError::internal)??;
     Ok(Json(ReportAnswer { status }))
+}
+
+/// Post several jobs' outputs at once; each is accepted or refused on its own, as
+/// `/v1/jobs/{id}/complete` would take it alone, and a refused one changes nothing.
+#[utoipa::path(post, path = "/v1/jobs/complete", tag = "workers",
+    request_body(content = Object, description = "CompletionBatch {results: [JobResult, ...]} (1 to 64)"),
+    responses((status = 200, description = "CompletionAnswer {results: [{job_id, status, message?}, ...]}, in the request's order; status accepted | already_completed | lease_expired | conflict | not_found"),
+        (status = 400, description = "malformed, or not 1 to 64 results (field results)"), (status = 401),
+        (status = 413)),
+    security(("bearer" = [])))]
+pub async fn complete_batch(
+    State(app): State<Arc<App>>,
+    JsonBody(b): JsonBody<CompletionBatch>,
+) -> Result<Json<CompletionAnswer>, ApiError> {
+    let n = b.results.len();
+    if !(1..=MAX_RESULTS_PER_BATCH).contains(&n) {
+        return Err(ApiError::bad_request(format!(
+            "results holds {n} results; a batch carries 1 to {MAX_RESULTS_PER_BATCH}"
+        ))
+        .with_field("results"));
+    }
+    let ids: Vec<_> = b.results.iter().map(|r| r.job_id.clone()).collect();
+    // In its own task, as a single completion: a hang-up must not cut a group commit.
+    let sched = app.sched.clone();
+    let answers = tokio::spawn(async move { sched.complete_many(b.results).await })
+        .await
+        .map_err(ApiError::internal)?;
+    let mut results = Vec::with_capacity(n);
+    for (job_id, a) in ids.into_iter().zip(answers) {
+        let (status, message) = match a {
+            Ok(CompleteStatus::Accepted) => (CompletionStatus::Accepted, None),
+            Ok(CompleteStatus::AlreadyCompleted) => (CompletionStatus::AlreadyCompleted, None),
+            Ok(s @ (CompleteStatus::Requeued | CompleteStatus::Failed)) => {
+                return Err(ApiError::internal(format!("a completion answered {s:?}")));
+            }
+            Err(SchedError::LeaseGone(m)) => (CompletionStatus::LeaseExpired, Some(m)),
+            Err(SchedError::Conflict(m)) => (CompletionStatus::Conflict, Some(m)),
+            Err(SchedError::NotFound(m)) => (CompletionStatus::NotFound, Some(m)),
+            // The database failed: the whole request is a 500, and the worker's retry
+            // finds the stored ones already completed.
+            Err(e) => return Err(e.into()),
+        };
+        results.push(CompletionItem {
+            job_id,
+            status,
+            message,
+        });
+    }
+    Ok(Json(CompletionAnswer { results }))
 }
 
 /// Report that a job could not be completed.

@@ -16,7 +16,6 @@ use crate::study_problem;
 /// A completion waiting for the write lock.
 pub(crate) struct PendingCompletion {
     id: i64,
-    path_id: String,
     result: JobResult,
     /// The output, as stored.
     output: String,
@@ -37,30 +36,102 @@ impl Scheduler {
         check_body_id(path_id, &r.job_id)?;
         let id = parse_job_id(path_id)?;
         let output = serde_json::to_string(&r.output)?;
-        let (reply, mut answer) = tokio::sync::oneshot::channel();
-        locked(&self.completions).push(PendingCompletion {
-            id,
-            path_id: path_id.to_string(),
-            result: r.clone(),
-            output,
-            reply,
-        });
-        // Either a leader stores this completion with its batch, or this one leads.
-        let _w = tokio::select! {
-            biased;
-            a = &mut answer => {
-                return a.unwrap_or_else(|_| Err(SchedError::Internal("completion lost".into())));
+        self.store_results(vec![(id, r.clone(), output)])
+            .await
+            .pop()
+            .unwrap_or_else(|| Err(SchedError::Internal("completion lost".into())))
+    }
+
+    /// Stores several jobs' outputs (one request of a worker), each judged on its own
+    /// as [`Scheduler::complete`] judges one; the answers are in the same order. They
+    /// are queued together, so they share one group commit (with whatever else is
+    /// queued); a refused one changes nothing and does not stop the others.
+    pub async fn complete_many(
+        &self,
+        results: Vec<JobResult>,
+    ) -> Vec<Result<CompleteStatus, SchedError>> {
+        let mut answers: Vec<Option<Result<CompleteStatus, SchedError>>> = Vec::new();
+        let mut queued = Vec::with_capacity(results.len());
+        for r in results {
+            let parsed = parse_job_id(&r.job_id.0).and_then(|id| {
+                let output = serde_json::to_string(&r.output)?;
+                Ok((id, output))
+            });
+            match parsed {
+                Ok((id, output)) => {
+                    answers.push(None);
+                    queued.push((id, r, output));
+                }
+                Err(e) => answers.push(Some(Err(e))),
             }
-            w = self.write_lock.lock() => w,
-        };
-        if let Ok(a) = answer.try_recv() {
-            return a;
         }
-        let batch = std::mem::take(&mut *locked(&self.completions));
-        self.complete_batch(batch).await;
-        answer
-            .try_recv()
-            .unwrap_or_else(|_| Err(SchedError::Internal("completion lost".into())))
+        let mut stored = self.store_results(queued).await.into_iter();
+        answers
+            .into_iter()
+            .map(|a| {
+                a.or_else(|| stored.next())
+                    .unwrap_or_else(|| Err(SchedError::Internal("completion lost".into())))
+            })
+            .collect()
+    }
+
+    /// Queues `items` (job id, result, output as stored) in one go and answers each,
+    /// leading a group commit if no one else takes them first.
+    async fn store_results(
+        &self,
+        items: Vec<(i64, JobResult, String)>,
+    ) -> Vec<Result<CompleteStatus, SchedError>> {
+        let lost = || Err(SchedError::Internal("completion lost".into()));
+        let mut rxs = Vec::with_capacity(items.len());
+        {
+            let mut q = locked(&self.completions);
+            for (id, result, output) in items {
+                let (reply, rx) = tokio::sync::oneshot::channel();
+                q.push(PendingCompletion {
+                    id,
+                    result,
+                    output,
+                    reply,
+                });
+                rxs.push(rx);
+            }
+        }
+        if rxs.is_empty() {
+            return Vec::new();
+        }
+        // Queued under one lock, so the leader that takes the first takes them all
+        // and answers them before it lets the write lock go: the first answer stands
+        // for all of them.
+        let mut first = None;
+        let w = tokio::select! {
+            biased;
+            a = &mut rxs[0] => {
+                first = Some(a.unwrap_or_else(|_| lost()));
+                None
+            }
+            w = self.write_lock.lock() => Some(w),
+        };
+        if let Some(_w) = w {
+            match rxs[0].try_recv() {
+                Ok(a) => first = Some(a),
+                Err(tokio::sync::oneshot::error::TryRecvError::Closed) => first = Some(lost()),
+                Err(tokio::sync::oneshot::error::TryRecvError::Empty) => {
+                    let batch = std::mem::take(&mut *locked(&self.completions));
+                    self.complete_batch(batch).await;
+                }
+            }
+        }
+        let mut answers = Vec::with_capacity(rxs.len());
+        for (k, rx) in rxs.into_iter().enumerate() {
+            if k == 0
+                && let Some(a) = first.take()
+            {
+                answers.push(a);
+                continue;
+            }
+            answers.push(rx.await.unwrap_or_else(|_| lost()));
+        }
+        answers
     }
 
     /// Stores a batch of completions in one transaction; if the transaction fails,
@@ -134,7 +205,7 @@ impl Scheduler {
         let (job, hold) = match self.live_job(id, &r.lease_id, &r.worker_id.0) {
             Ok(j) => j,
             Err(Refusal::NotLive) => {
-                let row = self.settled_job(id, &p.path_id).await?;
+                let row = self.settled_job(id, &p.result.job_id.0).await?;
                 if row.state == "done" && row.lease_id.as_deref() == Some(r.lease_id.0.as_str()) {
                     return Ok(CompleteStatus::AlreadyCompleted);
                 }

@@ -1,12 +1,14 @@
 //! Coordinator throughput: jobs per second through lease + complete, with 1, 2 and 8
 //! workers, and the 99th-percentile lease latency.
 //!
-//! `rotor-bench-service [--jobs N] [--repeat R] [--max-jobs C]`. Starts `rotor-server` on a
-//! temporary SQLite file, submits studies of one-job designs (an external analysis
-//! with a given starting set), and runs worker threads whose analysis is a no-op:
-//! each leases up to C jobs in one request (`max_jobs`, default 8; as a
-//! `rotor-worker --concurrency C` with all its slots free), answers each at once and
-//! completes them one by one, so the figure is the coordinator's own
+//! `rotor-bench-service [--jobs N] [--repeat R] [--max-jobs C] [--complete batch|single]
+//! [--workers 1,2,8]`. Starts `rotor-server` on a temporary SQLite file, submits studies
+//! of one-job designs (an external analysis with a given starting set), and runs
+//! worker threads whose analysis is a no-op: each leases up to C jobs in one request
+//! (`max_jobs`, default 8; as a `rotor-worker --concurrency C` with all its slots
+//! free), answers each at once and posts the results: all of them in one
+//! `POST /v1/jobs/complete` (`batch`, the default: a worker's poster finds them all
+//! finished), or one request each (`single`), so the figure is the coordinator's own
 //! cost (HTTP, SQLite transactions, the optimizer call after each evaluation). Each
 //! worker count runs R times (fresh database each); it prints the median jobs/s and
 //! the lease latency percentiles over all runs, and checks that every study finished
@@ -16,7 +18,7 @@
 
 use rotor_api::client::Client;
 use rotor_api::study::StartingSet;
-use rotor_api::{JobResult, LeaseRequest};
+use rotor_api::{JobResult, Lease, LeaseRequest};
 use rotor_e2e::{Server, analytic_study};
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -43,8 +45,26 @@ fn study(k: usize) -> rotor_api::StudySpec {
     s
 }
 
-/// One run: jobs/s, and the lease and complete latencies (s).
-fn run(workers: usize, jobs: usize, max_jobs: u32) -> (f64, Vec<f64>, Vec<f64>) {
+const HELP: &str = "rotor-bench-service [--jobs N (2000)] [--repeat R (3)] [--max-jobs C (8)] \
+[--complete batch|single (batch)] [--workers LIST (1,2,8)]
+Jobs per second through a rotor-server (lease plus complete) with a no-op analysis;
+median and range over R runs per worker count, lease and completion latency percentiles.";
+
+/// One worker's no-op answer to a lease.
+fn answer(lease: Lease, worker_id: &rotor_api::WorkerId) -> JobResult {
+    let x = lease.job.input["design"]["variables"]["x1"]
+        .as_f64()
+        .unwrap_or(0.0);
+    JobResult {
+        lease_id: lease.lease_id,
+        job_id: lease.job.id,
+        worker_id: worker_id.clone(),
+        output: serde_json::json!({"objective": x * x, "constraints": [], "feasible": true}),
+    }
+}
+
+/// One run: jobs/s, and the lease and complete latencies (s; per request).
+fn run(workers: usize, jobs: usize, max_jobs: u32, batch: bool) -> (f64, Vec<f64>, Vec<f64>) {
     let dir = tempfile::tempdir().unwrap();
     let server = Server::start(&dir.path().join("bench.db"), TOKEN, &[]);
     let client = Client::new(&server.url, Some(TOKEN.into()));
@@ -70,24 +90,31 @@ fn run(workers: usize, jobs: usize, max_jobs: u32) -> (f64, Vec<f64>, Vec<f64>) 
                 let mut clat = Vec::new();
                 while done.load(Ordering::Relaxed) < total {
                     let t = Instant::now();
-                    let leases = c.lease_batch(&req, max_jobs, Duration::from_millis(200)).unwrap();
+                    let leases = c
+                        .lease_batch(&req, max_jobs, Duration::from_millis(200))
+                        .unwrap();
                     if leases.is_empty() {
                         continue;
                     }
                     lat.push(t.elapsed().as_secs_f64());
-                    for lease in leases {
+                    let n = leases.len();
+                    let results: Vec<JobResult> = leases
+                        .into_iter()
+                        .map(|l| answer(l, &req.worker_id))
+                        .collect();
+                    if batch {
                         let t = Instant::now();
-                        let x = lease.job.input["design"]["variables"]["x1"].as_f64().unwrap_or(0.0);
-                        c.complete(&JobResult {
-                            lease_id: lease.lease_id,
-                            job_id: lease.job.id,
-                            worker_id: req.worker_id.clone(),
-                            output: serde_json::json!({"objective": x * x, "constraints": [], "feasible": true}),
-                        })
-                        .unwrap();
+                        let a = c.complete_batch(&results).unwrap();
                         clat.push(t.elapsed().as_secs_f64());
-                        done.fetch_add(1, Ordering::Relaxed);
+                        assert!(a.results.iter().all(|i| i.status.is_stored()), "{a:?}");
+                    } else {
+                        for r in &results {
+                            let t = Instant::now();
+                            c.complete(r).unwrap();
+                            clat.push(t.elapsed().as_secs_f64());
+                        }
                     }
+                    done.fetch_add(n, Ordering::Relaxed);
                 }
                 (lat, clat)
             })
@@ -143,6 +170,29 @@ fn arg(args: &[String], name: &str, default: usize) -> usize {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        println!("{HELP}");
+        return;
+    }
+    let batch = match args
+        .iter()
+        .position(|a| a == "--complete")
+        .map(|i| args.get(i + 1))
+    {
+        None => true,
+        Some(Some(m)) if m == "batch" => true,
+        Some(Some(m)) if m == "single" => false,
+        Some(m) => {
+            eprintln!("--complete takes batch or single, not {m:?}\n{HELP}");
+            std::process::exit(2);
+        }
+    };
+    let worker_counts: Vec<usize> = args
+        .iter()
+        .position(|a| a == "--workers")
+        .and_then(|i| args.get(i + 1))
+        .map(|l| l.split(',').filter_map(|w| w.trim().parse().ok()).collect())
+        .unwrap_or_else(|| vec![1, 2, 8]);
     let jobs = arg(&args, "--jobs", 2000);
     let repeat = arg(&args, "--repeat", 3).max(1);
     let max_jobs =
@@ -150,21 +200,22 @@ fn main() {
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!(
-        "machine: {cores} cores, load average {}; {jobs} jobs per run, {repeat} runs per row, up to {max_jobs} jobs per lease request",
+        "machine: {cores} cores, load average {}; {jobs} jobs per run, {repeat} runs per row, up to {max_jobs} jobs per lease request, completions {}",
         load.split_whitespace()
             .take(3)
             .collect::<Vec<_>>()
-            .join(" ")
+            .join(" "),
+        if batch { "batched" } else { "one per request" }
     );
     println!(
         "{:>8} {:>16} {:>14} {:>14} {:>17}",
         "workers", "jobs/s median", "jobs/s range", "lease p50/p99", "complete p50/p99"
     );
-    for workers in [1, 2, 8] {
+    for workers in worker_counts {
         let mut rates = Vec::new();
         let (mut lat, mut clat) = (Vec::new(), Vec::new());
         for _ in 0..repeat {
-            let (rate, l, c) = run(workers, jobs, max_jobs);
+            let (rate, l, c) = run(workers, jobs, max_jobs, batch);
             rates.push(rate);
             lat.extend(l);
             clat.extend(c);
@@ -188,4 +239,12 @@ fn main() {
             ),
         );
     }
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    println!(
+        "load average at the end: {}",
+        load.split_whitespace()
+            .take(3)
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
 }

@@ -1,7 +1,8 @@
 //! The worker process's service mode: lease jobs from a coordinator, run them
 //! (built-in stages through the recipe, external commands from the worker's own
-//! configuration), heartbeat while they run, post the result; back off while the
-//! coordinator is away; on SIGTERM finish the job in hand and stop.
+//! configuration), heartbeat while they run, post the results (together, when
+//! several are finished); back off while the coordinator is away; on SIGTERM finish
+//! the jobs in hand and stop.
 
 pub mod config;
 pub mod external;
@@ -10,7 +11,7 @@ use rotor_api::client::{Client, ClientError};
 use rotor_api::study::AnalysisChoice;
 use rotor_api::{
     Heartbeat, JobFailure, JobInput, JobKind, JobResult, Lease, LeaseRequest, MAX_JOBS_PER_LEASE,
-    Stage, WorkerId,
+    MAX_RESULTS_PER_BATCH, Stage, WorkerId,
 };
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
@@ -40,8 +41,11 @@ pub struct ServiceOptions {
 /// finished its job in hand.
 ///
 /// One thread leases, for all the free slots in one request (`max_jobs`); each of
-/// the `concurrency` runner threads takes one lease at a time from it. Leases are
-/// asked for only for free slots, so none waits behind another job.
+/// the `concurrency` runner threads takes one lease at a time from it, and hands a
+/// finished job's output to the posting thread, which sends every output finished
+/// by the time it is free in one request (`POST /v1/jobs/complete`) — never waiting
+/// for more. A slot is free again once its result is delivered, so leases are
+/// asked for only for free slots and none waits behind another job.
 pub fn run(opts: ServiceOptions, stop: Arc<AtomicBool>) -> anyhow::Result<()> {
     let opts = Arc::new(opts);
     let slots = opts.concurrency.max(1);
@@ -51,17 +55,29 @@ pub fn run(opts: ServiceOptions, stop: Arc<AtomicBool>) -> anyhow::Result<()> {
     });
     let (tx, rx) = mpsc::channel::<Lease>();
     let rx = Arc::new(Mutex::new(rx));
+    let (done_tx, done_rx) = mpsc::channel::<Finished>();
+    let poster = {
+        let opts = opts.clone();
+        let stop = stop.clone();
+        let free = free.clone();
+        std::thread::Builder::new()
+            .name("post".into())
+            .spawn(move || poster(&opts, &done_rx, &free, &stop))?
+    };
     let runners: Vec<_> = (0..slots)
         .map(|k| {
             let opts = opts.clone();
             let stop = stop.clone();
             let rx = rx.clone();
             let free = free.clone();
+            let done = done_tx.clone();
             std::thread::Builder::new()
                 .name(format!("job-{k}"))
-                .spawn(move || runner(&opts, &rx, &free, &stop))
+                .spawn(move || runner(&opts, &rx, &done, &free, &stop))
         })
         .collect::<Result<_, _>>()?;
+    // Only the runners may hold senders, so that the poster stops after them.
+    drop(done_tx);
     let fatal = {
         let opts = opts.clone();
         let stop = stop.clone();
@@ -76,6 +92,9 @@ pub fn run(opts: ServiceOptions, stop: Arc<AtomicBool>) -> anyhow::Result<()> {
     for t in runners {
         let _ = t.join();
     }
+    // The runners are gone: the poster delivers what they left, then sees its
+    // channel closed.
+    let _ = poster.join();
     tracing::info!("worker stopped");
     match fatal {
         Ok(Err(e)) => Err(anyhow::anyhow!(e)),
@@ -94,16 +113,30 @@ impl Slots {
     fn count(&self) -> std::sync::MutexGuard<'_, usize> {
         self.free.lock().unwrap_or_else(|e| e.into_inner())
     }
+
+    fn give_back(&self, n: usize) {
+        *self.count() += n;
+        self.freed.notify_one();
+    }
+}
+
+/// A job's output waiting for the posting thread.
+struct Finished {
+    result: JobResult,
+    /// Seconds the job ran.
+    seconds: f64,
 }
 
 fn worker_id(opts: &ServiceOptions) -> WorkerId {
     WorkerId(opts.worker_id.clone())
 }
 
-/// Runs the leases handed over by the lease thread, one at a time, until it stops.
+/// Runs the leases handed over by the lease thread, one at a time, until it stops;
+/// outputs go to the poster (which frees their slots), failures are reported here.
 fn runner(
     opts: &ServiceOptions,
     rx: &Mutex<mpsc::Receiver<Lease>>,
+    done: &mpsc::Sender<Finished>,
     free: &Slots,
     stop: &AtomicBool,
 ) {
@@ -116,12 +149,14 @@ fn runner(
         };
         let span = tracing::info_span!("job", job = %lease.job.id, kind = ?lease.job.kind,
             study = %lease.job.study_id, design = lease.job.design_index, attempt = lease.job.attempt);
-        {
+        let finished = {
             let _g = span.enter();
-            run_job(&client, opts, &worker_id, lease, stop);
+            run_job(&client, opts, &worker_id, lease, stop)
+        };
+        let handed = finished.is_some_and(|f| done.send(f).is_ok());
+        if !handed {
+            free.give_back(1);
         }
-        *free.count() += 1;
-        free.freed.notify_one();
     }
 }
 
@@ -263,13 +298,15 @@ fn execute(opts: &ServiceOptions, lease: &Lease) -> Outcome {
     }
 }
 
+/// Runs one job with heartbeats; its output, for the poster (`None` when there is
+/// nothing to post: the lease was lost, or the failure has been reported).
 fn run_job(
     client: &Client,
     opts: &ServiceOptions,
     worker_id: &WorkerId,
     lease: Lease,
     stop: &AtomicBool,
-) {
+) -> Option<Finished> {
     let started = Instant::now();
     let (tx, rx) = mpsc::channel();
     {
@@ -281,7 +318,7 @@ fn run_job(
     }
     let beat = Duration::from_millis((lease.ttl_ms / 3).max(10));
     let job_id = lease.job.id.0.clone();
-    let mut outcome = loop {
+    let outcome = loop {
         match rx.recv_timeout(beat) {
             Ok(o) => break o,
             Err(mpsc::RecvTimeoutError::Disconnected) => {
@@ -303,67 +340,145 @@ fn run_job(
                     Err(e) => {
                         // The lease is gone (expired, cancelled): nobody wants the result.
                         tracing::warn!(error = %e, "lease lost; dropping the job");
-                        return;
+                        return None;
                     }
                 }
             }
         }
     };
     let seconds = started.elapsed().as_secs_f64();
+    let (reason, retryable) = match outcome {
+        Outcome::Output(output) => {
+            return Some(Finished {
+                result: JobResult {
+                    lease_id: lease.lease_id,
+                    job_id: lease.job.id,
+                    worker_id: worker_id.clone(),
+                    output,
+                },
+                seconds,
+            });
+        }
+        Outcome::Failure { reason, retryable } => (reason, retryable),
+    };
+    report_failure(
+        client,
+        &JobFailure {
+            lease_id: lease.lease_id,
+            job_id: lease.job.id,
+            worker_id: worker_id.clone(),
+            reason,
+            retryable,
+        },
+        seconds,
+        stop,
+    );
+    None
+}
+
+/// Calls `post` until it gets an answer, backing off while the coordinator is away
+/// (even when asked to stop: a result is worth delivering), for at most 120 s.
+fn deliver<T>(
+    stop: &AtomicBool,
+    mut post: impl FnMut() -> Result<T, ClientError>,
+) -> Result<T, ClientError> {
     let mut backoff = Backoff::new();
     let give_up = Instant::now() + Duration::from_secs(120);
     let never = AtomicBool::new(false);
     loop {
-        let r = match &outcome {
-            Outcome::Output(v) => client.complete(&JobResult {
-                lease_id: lease.lease_id.clone(),
-                job_id: lease.job.id.clone(),
-                worker_id: worker_id.clone(),
-                output: v.clone(),
-            }),
-            Outcome::Failure { reason, retryable } => client.fail(&JobFailure {
-                lease_id: lease.lease_id.clone(),
-                job_id: lease.job.id.clone(),
-                worker_id: worker_id.clone(),
-                reason: reason.clone(),
-                retryable: *retryable,
-            }),
-        };
-        match r {
-            Ok(answer) => {
-                match &outcome {
-                    Outcome::Output(_) => tracing::info!(seconds, ?answer, "job completed"),
-                    Outcome::Failure { reason, .. } => {
-                        tracing::warn!(seconds, reason, ?answer, "job failed")
-                    }
-                }
-                return;
-            }
+        match post() {
             Err(e) if e.is_transport() && Instant::now() < give_up => {
                 tracing::warn!(error = %e, "cannot post the result; retrying");
-                // Keep trying even when asked to stop: the result is worth delivering.
                 backoff.wait(if stop.load(Ordering::Relaxed) {
                     &never
                 } else {
                     stop
                 });
             }
-            Err(e) if e.status() == Some(413) && matches!(outcome, Outcome::Output(_)) => {
-                // Too large for the coordinator: say so instead of letting the lease
-                // expire and the job run again to the same end.
-                tracing::warn!(error = %e, "result too large; reporting a failure");
-                outcome = Outcome::Failure {
+            r => return r,
+        }
+    }
+}
+
+fn report_failure(client: &Client, f: &JobFailure, seconds: f64, stop: &AtomicBool) {
+    match deliver(stop, || client.fail(f)) {
+        Ok(answer) => {
+            tracing::warn!(job = %f.job_id, seconds, reason = f.reason, ?answer, "job failed")
+        }
+        Err(e) => log_refusal(&e),
+    }
+}
+
+/// Posts the runners' outputs until they have all stopped: each time it is free,
+/// everything finished so far in one request (up to [`MAX_RESULTS_PER_BATCH`]).
+fn poster(opts: &ServiceOptions, rx: &mpsc::Receiver<Finished>, free: &Slots, stop: &AtomicBool) {
+    let client = Client::new(&opts.server, Some(opts.token.clone()));
+    while let Ok(first) = rx.recv() {
+        let mut batch = vec![first];
+        while batch.len() < MAX_RESULTS_PER_BATCH {
+            match rx.try_recv() {
+                Ok(f) => batch.push(f),
+                Err(_) => break,
+            }
+        }
+        post_batch(&client, &batch, stop);
+        free.give_back(batch.len());
+    }
+}
+
+/// Delivers `batch`: alone through `/v1/jobs/{id}/complete`, several through
+/// `/v1/jobs/complete`; a batch too large for the coordinator is sent one by one.
+fn post_batch(client: &Client, batch: &[Finished], stop: &AtomicBool) {
+    if let [one] = batch {
+        return post_one(client, one, stop);
+    }
+    let results: Vec<JobResult> = batch.iter().map(|f| f.result.clone()).collect();
+    match deliver(stop, || client.complete_batch(&results)) {
+        Ok(answer) => {
+            for (f, item) in batch.iter().zip(answer.results) {
+                if item.status.is_stored() {
+                    tracing::info!(job = %item.job_id, seconds = f.seconds, status = ?item.status,
+                        "job completed");
+                } else {
+                    tracing::warn!(job = %item.job_id, status = ?item.status, message = item.message,
+                        "result refused; dropping the job");
+                }
+            }
+        }
+        Err(e) if e.status() == Some(413) => {
+            for f in batch {
+                post_one(client, f, stop);
+            }
+        }
+        Err(e) => log_refusal(&e),
+    }
+}
+
+fn post_one(client: &Client, f: &Finished, stop: &AtomicBool) {
+    match deliver(stop, || client.complete(&f.result)) {
+        Ok(answer) => tracing::info!(job = %f.result.job_id, seconds = f.seconds, ?answer,
+            "job completed"),
+        Err(e) if e.status() == Some(413) => {
+            // Too large for the coordinator: say so instead of letting the lease
+            // expire and the job run again to the same end.
+            tracing::warn!(error = %e, "result too large; reporting a failure");
+            let r = &f.result;
+            report_failure(
+                client,
+                &JobFailure {
+                    lease_id: r.lease_id.clone(),
+                    job_id: r.job_id.clone(),
+                    worker_id: r.worker_id.clone(),
                     reason:
                         "the job's output is larger than the coordinator accepts (max_result_bytes)"
                             .into(),
                     retryable: false,
-                };
-            }
-            Err(e) => {
-                log_refusal(&e);
-                return;
-            }
+                },
+                f.seconds,
+                stop,
+            );
         }
+        Err(e) => log_refusal(&e),
     }
 }
 
