@@ -145,7 +145,8 @@ pub struct Server {
 }
 
 impl Server {
-    /// Starts `rotor-server` on a free port with `db`; extra flags in `args`.
+    /// Starts `rotor-server` on a free port with `db`; extra flags in `args`. Its log
+    /// level is `ROTOR_SERVER_LOG` (default `warn`), its log on this process's stderr.
     pub fn start(db: &Path, token: &str, args: &[&str]) -> Server {
         let mut cmd = Command::new(&binaries().server);
         cmd.arg("--db").arg(db).args(["--token", token]);
@@ -154,7 +155,11 @@ impl Server {
         }
         let mut child = cmd
             .args(args)
-            .env("RUST_LOG", "warn")
+            // Quiet unless asked (the throughput bench measures logging at info too).
+            .env(
+                "RUST_LOG",
+                std::env::var("ROTOR_SERVER_LOG").unwrap_or_else(|_| "warn".into()),
+            )
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
             .spawn()

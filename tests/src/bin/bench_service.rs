@@ -48,7 +48,8 @@ fn study(k: usize) -> rotor_api::StudySpec {
 const HELP: &str = "rotor-bench-service [--jobs N (2000)] [--repeat R (3)] [--max-jobs C (8)] \
 [--complete batch|single (batch)] [--workers LIST (1,2,8)]
 Jobs per second through a rotor-server (lease plus complete) with a no-op analysis;
-median and range over R runs per worker count, lease and completion latency percentiles.";
+median and range over R runs per worker count, lease and completion latency percentiles.
+The coordinator logs at ROTOR_SERVER_LOG (default warn) to stderr.";
 
 /// One worker's no-op answer to a lease.
 fn answer(lease: Lease, worker_id: &rotor_api::WorkerId) -> JobResult {
