@@ -116,7 +116,15 @@ impl Coordinator {
         self,
         shutdown: impl std::future::Future<Output = ()> + Send + 'static,
     ) -> anyhow::Result<()> {
-        axum::serve(self.listener, self.router)
+        use axum::serve::ListenerExt;
+        // Answers are written whole; Nagle's algorithm would only hold back the tail
+        // of a large one (a batch of leases) until the worker acknowledges the rest.
+        let listener = self.listener.tap_io(|tcp| {
+            if let Err(e) = tcp.set_nodelay(true) {
+                tracing::debug!(error = %e, "TCP_NODELAY not set");
+            }
+        });
+        axum::serve(listener, self.router)
             .with_graceful_shutdown(shutdown)
             .await?;
         if let Err(e) = self.sched.flush_counters().await {
