@@ -79,18 +79,19 @@ fn each_result_of_a_batch_is_judged_on_its_own() {
     let server = Server::start(
         &dir.path().join("batch.db"),
         TOKEN,
-        &["--lease-ttl-ms", "1000"],
+        &["--lease-ttl-ms", "2000"],
     );
     let c = Client::new(&server.url, Some(TOKEN.into()));
     let s1 = c.create_study(&four_at_once()).unwrap().id;
     let w = worker();
 
-    // A lease left to expire: its job goes back to the queue.
+    // A lease left to expire (2 s, and the reaper runs every 0.5 s): its job goes
+    // back to the queue.
     let stale = c
         .lease(&w, Duration::from_secs(2))
         .unwrap()
         .expect("a ready job");
-    std::thread::sleep(Duration::from_millis(1600));
+    std::thread::sleep(Duration::from_millis(3000));
     // A second study, to be cancelled with one of its jobs leased.
     let s2 = c.create_study(&analytic_study(10)).unwrap().id;
     let leases = c.lease_batch(&w, 64, Duration::from_secs(2)).unwrap();
@@ -164,9 +165,10 @@ fn each_result_of_a_batch_is_judged_on_its_own() {
     }
     assert_eq!(a_before["state"], "pending");
 
-    // The current holders still complete them, and a repeated batch is idempotent.
-    let rest = [answer(again), answer(d)];
-    assert_eq!(statuses(&c, &rest), [Accepted, Accepted]);
+    // The current holders still complete them (the same result twice in one batch:
+    // stored once), and a repeated batch is idempotent.
+    let rest = [answer(again), answer(d), answer(d)];
+    assert_eq!(statuses(&c, &rest), [Accepted, Accepted, AlreadyCompleted]);
     let evaluated = c.study(&s1).unwrap().designs_evaluated;
     assert!(evaluated >= 4, "{evaluated}");
     let after = c.get_text(&format!("/v1/studies/{s1}/designs")).unwrap();
