@@ -92,6 +92,9 @@ pub struct StudyStatus {
     /// Why it failed.
     #[serde(default)]
     pub error: Option<String>,
+    /// The analysis build its jobs are pinned to.
+    #[serde(default)]
+    pub analysis: Option<String>,
 }
 
 impl StudyStatus {

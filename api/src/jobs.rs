@@ -104,7 +104,16 @@ pub struct LeaseRequest {
     /// [`LeaseBatch`]; absent: one job, answered as a [`Lease`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_jobs: Option<u32>,
+    /// The worker's analysis build (`rotor-worker --version`; absent:
+    /// [`UNVERSIONED_ANALYSIS`]). A study's first stored result pins it to the
+    /// build that produced it; its jobs then go only to workers of that build, so
+    /// its evaluations never mix two versions of the analysis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub analysis: Option<String>,
 }
+
+/// The analysis build of a lease request that names none.
+pub const UNVERSIONED_ANALYSIS: &str = "unversioned";
 
 /// The answer to a [`LeaseRequest`] with `max_jobs`: the jobs ready now (at least
 /// one; the coordinator waits for the first only, never to fill the batch).

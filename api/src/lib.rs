@@ -14,7 +14,7 @@ pub use error::{ErrorBody, ErrorDetail, SpecError};
 pub use jobs::{
     CompletionAnswer, CompletionBatch, CompletionItem, CompletionStatus, Heartbeat, Job,
     JobFailure, JobId, JobKind, JobResult, Lease, LeaseBatch, LeaseId, LeaseRenewal, LeaseRequest,
-    MAX_JOBS_PER_LEASE, MAX_RESULTS_PER_BATCH, StudyId, WorkerId,
+    MAX_JOBS_PER_LEASE, MAX_RESULTS_PER_BATCH, StudyId, UNVERSIONED_ANALYSIS, WorkerId,
 };
 pub use recipe::{JobInput, PERTURBATIONS, Stage, StageNode, job_graph};
 pub use study::StudySpec;

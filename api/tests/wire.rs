@@ -47,6 +47,7 @@ fn jobs_and_leases_have_the_documented_shape() {
         worker_id: "w-1".into(),
         kinds: vec![JobKind::Trim, JobKind::Assemble, JobKind::External],
         max_jobs: None,
+        analysis: None,
     };
     assert_eq!(
         round_trip(&req)["kinds"],
@@ -61,6 +62,7 @@ fn jobs_and_leases_have_the_documented_shape() {
     );
     let batch = LeaseRequest {
         max_jobs: Some(8),
+        analysis: None,
         ..req.clone()
     };
     assert_eq!(round_trip(&batch)["max_jobs"], 8);

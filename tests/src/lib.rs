@@ -128,6 +128,41 @@ pub fn analytic_study(max_designs: u32) -> StudySpec {
     s
 }
 
+/// The analytic study with four given starting designs, all ready at once.
+pub fn four_at_once() -> StudySpec {
+    let mut s = analytic_study(9);
+    s.optimizer.starting_set = rotor_api::study::StartingSet::Given(
+        [0.5, 0.8, 0.2, -0.4]
+            .iter()
+            .map(|&x1| {
+                std::collections::BTreeMap::from([
+                    ("x1".to_string(), x1),
+                    ("x2".to_string(), 0.5),
+                    ("x3".to_string(), 0.5),
+                ])
+            })
+            .collect(),
+    );
+    s.validate().expect("valid study");
+    s
+}
+
+/// The analytic answer (paraboloid, ball constraint) for a lease, as `worker_id`
+/// posts it.
+pub fn analytic_answer(lease: &rotor_api::Lease, worker_id: &str) -> rotor_api::JobResult {
+    let v = &lease.job.input["design"]["variables"];
+    let x = |n: &str| v[n].as_f64().unwrap();
+    let (x1, x2, x3) = (x("x1"), x("x2"), x("x3"));
+    let f = (x1 - 1.0).powi(2) + (x2 - 2.0).powi(2) + (x3 + 0.5).powi(2);
+    let g = x1 * x1 + x2 * x2 + x3 * x3 - 4.0;
+    rotor_api::JobResult {
+        lease_id: lease.lease_id.clone(),
+        job_id: lease.job.id.clone(),
+        worker_id: worker_id.into(),
+        output: serde_json::json!({"objective": f, "constraints": [{"name": "g_1", "value": g}], "feasible": g <= 0.0}),
+    }
+}
+
 /// f* and x* of the analytic problem.
 pub fn analytic_optimum() -> (f64, [f64; 3]) {
     let c = [1.0f64, 2.0, -0.5];
@@ -196,6 +231,17 @@ pub struct Worker {
 impl Worker {
     /// Starts `rotor-worker` against `url`.
     pub fn start(url: &str, token: &str, config: &Path, concurrency: usize) -> Worker {
+        Self::start_with(url, token, config, concurrency, &[])
+    }
+
+    /// The same with extra flags (`--worker-id`, `--analysis-id`, ...).
+    pub fn start_with(
+        url: &str,
+        token: &str,
+        config: &Path,
+        concurrency: usize,
+        extra: &[&str],
+    ) -> Worker {
         let child = Command::new(&binaries().worker)
             .args([
                 "--server",
@@ -207,6 +253,7 @@ impl Worker {
             ])
             .arg("--config")
             .arg(config)
+            .args(extra)
             .env("ROTOR_TOKEN", token)
             .env("RUST_LOG", "warn")
             .stdout(Stdio::null())

@@ -170,6 +170,7 @@ fn bad_requests_are_refused_and_change_nothing() {
         worker_id: "slow-worker".into(),
         kinds: vec![],
         max_jobs: None,
+        analysis: None,
     };
     let lease = good
         .lease(&req, Duration::from_secs(2))

@@ -4,54 +4,24 @@
 //! field.
 
 use rotor_api::client::{Client, ClientError};
-use rotor_api::study::StartingSet;
 use rotor_api::{CompletionStatus, JobResult, Lease, LeaseRequest};
-use rotor_e2e::{Server, analytic_study};
-use std::collections::BTreeMap;
+use rotor_e2e::{Server, analytic_answer, analytic_study, four_at_once};
 use std::time::Duration;
 
 const TOKEN: &str = "batch-token";
-
-/// The analytic study with four given starting designs, all ready at once.
-fn four_at_once() -> rotor_api::StudySpec {
-    let mut s = analytic_study(9);
-    s.optimizer.starting_set = StartingSet::Given(
-        [0.5, 0.8, 0.2, -0.4]
-            .iter()
-            .map(|&x1| {
-                BTreeMap::from([
-                    ("x1".to_string(), x1),
-                    ("x2".to_string(), 0.5),
-                    ("x3".to_string(), 0.5),
-                ])
-            })
-            .collect(),
-    );
-    s.validate().expect("valid study");
-    s
-}
 
 fn worker() -> LeaseRequest {
     LeaseRequest {
         worker_id: "batch-worker".into(),
         kinds: vec![],
         max_jobs: None,
+        analysis: None,
     }
 }
 
-/// The analytic answer (paraboloid, ball constraint) for a lease.
+/// The analytic answer for a lease, from this test's worker.
 fn answer(lease: &Lease) -> JobResult {
-    let v = &lease.job.input["design"]["variables"];
-    let x = |n: &str| v[n].as_f64().unwrap();
-    let (x1, x2, x3) = (x("x1"), x("x2"), x("x3"));
-    let f = (x1 - 1.0).powi(2) + (x2 - 2.0).powi(2) + (x3 + 0.5).powi(2);
-    let g = x1 * x1 + x2 * x2 + x3 * x3 - 4.0;
-    JobResult {
-        lease_id: lease.lease_id.clone(),
-        job_id: lease.job.id.clone(),
-        worker_id: worker().worker_id,
-        output: serde_json::json!({"objective": f, "constraints": [{"name": "g_1", "value": g}], "feasible": g <= 0.0}),
-    }
+    analytic_answer(lease, &worker().worker_id.0)
 }
 
 /// One design as the REST view shows it, with its jobs.

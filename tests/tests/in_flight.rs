@@ -55,6 +55,7 @@ fn worker(k: usize) -> LeaseRequest {
         worker_id: format!("w{k}").into(),
         kinds: vec![],
         max_jobs: None,
+        analysis: None,
     }
 }
 

@@ -12,7 +12,7 @@ use std::time::Duration;
 
 #[derive(Parser)]
 #[command(
-    version,
+    version = rotor_worker::ANALYSIS_VERSION,
     about = "Rotor analyses: a worker of the coordinator, or single analyses",
     args_conflicts_with_subcommands = true
 )]
@@ -44,6 +44,11 @@ struct ServiceArgs {
     /// Long-poll wait per lease request (ms).
     #[arg(long, default_value_t = 2000)]
     lease_wait_ms: u64,
+    /// The analysis build to present (default: this build's, see --version). A
+    /// study's jobs all go to one build; give two builds the same id only when they
+    /// compute the same numbers.
+    #[arg(long)]
+    analysis_id: Option<String>,
 }
 
 /// Single analyses on a study file.
@@ -95,6 +100,9 @@ fn serve(a: ServiceArgs) -> anyhow::Result<()> {
                 .worker_id
                 .unwrap_or_else(|| format!("{host}-{}", std::process::id())),
             lease_wait: Duration::from_millis(a.lease_wait_ms),
+            analysis_id: a
+                .analysis_id
+                .unwrap_or_else(|| rotor_worker::ANALYSIS_ID.to_string()),
         },
         stop,
     )

@@ -42,7 +42,9 @@ async fn summary(
         }
         None => None,
     };
-    Ok(StudySummary::new(st, &dc, &jc, best))
+    let mut summary = StudySummary::new(st, &dc, &jc, best);
+    summary.analysis = app.sched.analysis_of(&st.id);
+    Ok(summary)
 }
 
 async fn study(
@@ -161,9 +163,13 @@ pub async fn get_design(
                     .sched
                     .shown_job(j.id)
                     .unwrap_or((j.state.as_str(), j.attempts));
+                // Provenance of a done job: the worker and the analysis build.
+                let done = state == "done";
                 serde_json::json!({
                     "id": j.id.to_string(), "node": j.node, "kind": j.kind,
                     "state": state, "attempts": attempts, "error": j.error,
+                    "worker_id": if done { j.worker_id.as_deref() } else { None },
+                    "analysis": if done { j.analysis.as_deref() } else { None },
                 })
             })
             .collect(),

@@ -43,6 +43,9 @@ pub struct StudySummary {
     pub created_ms: i64,
     /// Last change, Unix ms.
     pub updated_ms: i64,
+    /// The analysis build its jobs are pinned to (the first lease's worker build,
+    /// `rotor-worker --version`); absent before any lease.
+    pub analysis: Option<String>,
 }
 
 /// The best feasible design.
@@ -159,6 +162,7 @@ impl StudySummary {
             error: st.error.clone(),
             created_ms: st.created_ms,
             updated_ms: st.updated_ms,
+            analysis: None,
         }
     }
 }

@@ -35,7 +35,7 @@ pub struct ReportAnswer {
 /// Lease one ready job (or, with `max_jobs`, up to that many in one answer); 204
 /// when none became ready within the wait.
 #[utoipa::path(post, path = "/v1/jobs/lease", tag = "workers", params(LeaseQuery),
-    request_body(content = Object, description = "LeaseRequest {worker_id, kinds, max_jobs?} (max_jobs 1 to 64)"),
+    request_body(content = Object, description = "LeaseRequest {worker_id, kinds, max_jobs?, analysis?} (max_jobs 1 to 64; analysis: the worker build, see rotor-worker --version)"),
     responses((status = 200, description = "a Lease; with max_jobs a LeaseBatch {leases: [Lease, ...]} of 1 to max_jobs"),
         (status = 204, description = "nothing to do"),
         (status = 400), (status = 401)),

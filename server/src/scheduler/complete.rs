@@ -216,6 +216,20 @@ impl Scheduler {
             }
             Err(why) => return Err(refused(why, id, &r.lease_id)),
         };
+        let pinned = self.pinned_build(fx, &job.study);
+        if let Some(build) = pinned.as_deref()
+            && build != &*hold.analysis
+        {
+            // Another build's result is stored for this study (a worker of it took
+            // the lease before the first result landed): refuse this one and give
+            // the job back, uncounted, to a worker of the study's build.
+            locked(&self.live).release(id, &hold.lease_id);
+            self.ready.notify_waiters();
+            return Err(SchedError::Conflict(format!(
+                "job {id}: the results of study {} come from analysis build {build:?}, this worker runs {:?}; result dropped, the job goes back to the queue",
+                job.study, hold.analysis
+            )));
+        }
         let now = now_ms();
         let open = jobs::mark_done(
             tx,
@@ -226,6 +240,7 @@ impl Scheduler {
                 attempts: job.attempts + 1,
                 leased_ms: hold.leased_ms,
                 now_ms: now,
+                analysis: Some(&hold.analysis),
             },
             &p.output,
         )
@@ -236,6 +251,9 @@ impl Scheduler {
         }
         stored.insert(id, hold.lease_id.clone());
         fx.done.push(id);
+        if pinned.is_none() {
+            fx.pins.push((job.study.clone(), hold.analysis.clone()));
+        }
         let span = tracing::info_span!("job", job = job.id, study = %job.study,
             design = job.design_idx, node = job.node, kind = job.kind_name());
         self.store_output(tx, fx, &job, &hold, r, now)

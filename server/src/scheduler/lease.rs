@@ -135,12 +135,18 @@ impl Scheduler {
         let now = now_ms();
         let ttl = self.config.lease_ttl.as_millis() as i64;
         let mut taken = Vec::new();
+        let analysis: std::sync::Arc<str> = req
+            .analysis
+            .as_deref()
+            .unwrap_or(rotor_api::UNVERSIONED_ANALYSIS)
+            .into();
         {
             let mut live = locked(&self.live);
             while taken.len() < max_jobs {
                 let hold = LeaseHold {
                     lease_id: uuid::Uuid::new_v4().simple().to_string(),
                     worker_id: req.worker_id.0.clone(),
+                    analysis: analysis.clone(),
                     leased_ms: now,
                     expires_ms: now + ttl,
                 };
@@ -337,6 +343,7 @@ impl Scheduler {
                 attempts,
                 leased_ms: hold.leased_ms,
                 now_ms: now,
+                analysis: None,
             },
             &why,
         )

@@ -20,6 +20,8 @@ use std::sync::Arc;
 pub(crate) struct LeaseHold {
     pub lease_id: String,
     pub worker_id: String,
+    /// The worker's analysis build.
+    pub analysis: Arc<str>,
     pub leased_ms: i64,
     pub expires_ms: i64,
 }
@@ -111,6 +113,11 @@ pub(crate) struct Live {
     ready: HashMap<Arc<str>, BTreeSet<i64>>,
     /// Round-robin order of the studies with live jobs: the front leases next.
     turns: VecDeque<Arc<str>>,
+    /// The analysis build each study is pinned to: the build of its first stored
+    /// result (after a restart, read back from the stored jobs). Its jobs then go
+    /// to that build only, so a study's evaluations never mix builds of the
+    /// analysis; before any result, a lease that vanishes binds nothing.
+    pins: HashMap<Arc<str>, Arc<str>>,
 }
 
 impl Live {
@@ -136,8 +143,20 @@ impl Live {
         self.designs.insert((study, idx), design);
     }
 
+    /// Pins `study` to the analysis build `analysis` unless it is pinned already
+    /// (the first stored result, or recovery).
+    pub fn pin(&mut self, study: Arc<str>, analysis: Arc<str>) {
+        self.pins.entry(study).or_insert(analysis);
+    }
+
+    /// The analysis build `study` is pinned to, if a result of it is stored.
+    pub fn pin_of(&self, study: &str) -> Option<&str> {
+        self.pins.get(study).map(|a| &**a)
+    }
+
     /// Leases the oldest ready job of one of `kinds` (empty: any) from the study
-    /// whose turn it is.
+    /// whose turn it is, among the studies not pinned to another analysis build
+    /// than the hold's.
     pub fn take(&mut self, kinds: &[JobKind], hold: LeaseHold) -> Option<Taken> {
         let accepts = |k: JobKind| kinds.is_empty() || kinds.contains(&k);
         let mut found = None;
@@ -145,6 +164,9 @@ impl Live {
             let Some(q) = self.ready.get(study) else {
                 continue;
             };
+            if self.pins.get(study).is_some_and(|a| *a != hold.analysis) {
+                continue;
+            }
             if let Some(&id) = q
                 .iter()
                 .find(|id| self.jobs.get(id).is_some_and(|j| accepts(j.kind)))
@@ -368,6 +390,7 @@ mod tests {
     fn hold(lease: &str, expires_ms: i64) -> LeaseHold {
         LeaseHold {
             lease_id: lease.into(),
+            analysis: "test-build".into(),
             worker_id: "w".into(),
             leased_ms: 0,
             expires_ms,
@@ -401,6 +424,28 @@ mod tests {
         assert_eq!(live.take(&[], hold("l2", 9)).unwrap().job.id, 10);
         assert!(live.take(&[], hold("l3", 9)).is_none(), "the rest wait");
         assert_eq!(live.leased_by_study().values().sum::<i64>(), 2);
+    }
+
+    #[test]
+    fn a_pinned_study_leases_to_its_build_only() {
+        let mut live = Live::default();
+        add(&mut live, "a", 1);
+        add(&mut live, "b", 10);
+        live.pin("b".into(), "old-build".into());
+        let other = |lease: &str| LeaseHold {
+            analysis: "other-build".into(),
+            ..hold(lease, 9)
+        };
+        // "b" is pinned to another build; "a" is free and takes this one.
+        assert_eq!(live.take(&[], other("l1")).unwrap().job.id, 1);
+        assert_eq!(live.pin_of("a"), Some("other-build"));
+        assert!(
+            live.take(&[], hold("l2", 9)).is_none(),
+            "a: other-build, b: old-build"
+        );
+        live.mark_done(1);
+        live.make_ready(2, None);
+        assert_eq!(live.take(&[], other("l3")).unwrap().job.id, 2);
     }
 
     #[test]

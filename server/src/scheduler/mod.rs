@@ -294,7 +294,14 @@ impl Scheduler {
         for id in studies::running_ids(&mut tx).await? {
             self.advance(&mut tx, &mut fx, &id).await?;
         }
+        let pins = jobs::analyses(&mut tx).await?;
         tx.commit().await?;
+        {
+            let mut live = locked(&self.live);
+            for (study, analysis) in pins {
+                live.pin(study.as_str().into(), analysis.as_str().into());
+            }
+        }
         self.apply(fx);
         tracing::info!(
             jobs = loaded,
@@ -302,6 +309,21 @@ impl Scheduler {
             "recovered from the database (leases do not survive a restart)"
         );
         Ok(())
+    }
+
+    /// The analysis build study `id` is pinned to (see `live.rs`), if any.
+    pub fn analysis_of(&self, id: &str) -> Option<String> {
+        locked(&self.live).pin_of(id).map(str::to_string)
+    }
+
+    /// The build `study`'s results come from: pinned, or pinned earlier in the
+    /// transaction being built (`fx`).
+    pub(super) fn pinned_build(&self, fx: &Effects, study: &str) -> Option<Arc<str>> {
+        fx.pins
+            .iter()
+            .find(|(s, _)| &**s == study)
+            .map(|(_, a)| a.clone())
+            .or_else(|| locked(&self.live).pin_of(study).map(Arc::from))
     }
 
     /// Runs until the process ends: expires overdue leases, flushes the counters.
@@ -382,6 +404,9 @@ impl Scheduler {
             }
             for s in &fx.drop_studies {
                 live.drop_study(s);
+            }
+            for (s, a) in fx.pins {
+                live.pin(s, a);
             }
         }
         {

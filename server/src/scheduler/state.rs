@@ -108,6 +108,8 @@ pub(crate) struct Effects {
     pub studies: HashMap<String, StudyState>,
     /// Counter increments.
     pub counters: Vec<(&'static str, f64)>,
+    /// Studies pinned to an analysis build by their first stored result.
+    pub pins: Vec<(Arc<str>, Arc<str>)>,
 }
 
 impl Effects {

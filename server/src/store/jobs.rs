@@ -23,6 +23,8 @@ pub struct JobRow {
     pub output: Option<String>,
     pub error: Option<String>,
     pub finished_ms: Option<i64>,
+    /// The analysis build that produced the output (done jobs).
+    pub analysis: Option<String>,
 }
 
 /// A new job.
@@ -59,7 +61,7 @@ pub async fn insert(c: &mut Conn, study_id: &str, j: &NewJob<'_>) -> Result<i64,
 pub async fn get(c: &mut Conn, id: i64) -> Result<Option<JobRow>, StoreError> {
     sqlx::query_as::<_, JobRow>(
         "SELECT id, study_id, design_idx, node, kind, stage, parents, is_last, state, attempts, \
-         lease_id, worker_id, lease_expires_ms, leased_ms, output, error, finished_ms \
+         lease_id, worker_id, lease_expires_ms, leased_ms, output, error, finished_ms, analysis \
          FROM jobs WHERE id = ?1",
     )
     .bind(id)
@@ -75,7 +77,7 @@ pub async fn of_design(
 ) -> Result<Vec<JobRow>, StoreError> {
     sqlx::query_as::<_, JobRow>(
         "SELECT id, study_id, design_idx, node, kind, stage, parents, is_last, state, attempts, \
-         lease_id, worker_id, lease_expires_ms, leased_ms, output, error, finished_ms \
+         lease_id, worker_id, lease_expires_ms, leased_ms, output, error, finished_ms, analysis \
          FROM jobs WHERE study_id = ?1 AND design_idx = ?2 ORDER BY node",
     )
     .bind(study_id)
@@ -93,6 +95,8 @@ pub struct Outcome<'a> {
     pub attempts: i64,
     pub leased_ms: i64,
     pub now_ms: i64,
+    /// The analysis build of the lease (stored with a done job's output).
+    pub analysis: Option<&'a str>,
 }
 
 /// Stores job `o.id` as done with its output, if it is still open (`waiting` or
@@ -100,8 +104,8 @@ pub struct Outcome<'a> {
 pub async fn mark_done(c: &mut Conn, o: &Outcome<'_>, output: &str) -> Result<bool, StoreError> {
     let r = sqlx::query(
         "UPDATE jobs SET state = 'done', output = ?2, lease_id = ?3, worker_id = ?4, \
-         attempts = ?5, leased_ms = ?6, finished_ms = ?7, lease_expires_ms = NULL \
-         WHERE id = ?1 AND state IN ('waiting', 'ready')",
+         attempts = ?5, leased_ms = ?6, finished_ms = ?7, lease_expires_ms = NULL, \
+         analysis = ?8 WHERE id = ?1 AND state IN ('waiting', 'ready')",
     )
     .bind(o.id)
     .bind(output)
@@ -110,6 +114,7 @@ pub async fn mark_done(c: &mut Conn, o: &Outcome<'_>, output: &str) -> Result<bo
     .bind(o.attempts)
     .bind(o.leased_ms)
     .bind(o.now_ms)
+    .bind(o.analysis)
     .execute(c)
     .await?;
     Ok(r.rows_affected() == 1)
@@ -189,7 +194,7 @@ pub async fn void_stored_leases(c: &mut Conn) -> Result<u64, StoreError> {
 pub async fn unfinished_of_running(c: &mut Conn) -> Result<Vec<JobRow>, StoreError> {
     sqlx::query_as::<_, JobRow>(
         "SELECT id, study_id, design_idx, node, kind, stage, parents, is_last, state, attempts, \
-         lease_id, worker_id, lease_expires_ms, leased_ms, output, error, finished_ms \
+         lease_id, worker_id, lease_expires_ms, leased_ms, output, error, finished_ms, analysis \
          FROM jobs WHERE state IN ('waiting', 'ready') \
          AND study_id IN (SELECT id FROM studies WHERE state = 'running') ORDER BY id",
     )
@@ -236,6 +241,16 @@ pub async fn counts(
          GROUP BY state ORDER BY state",
     )
     .bind(study_id)
+    .fetch_all(c)
+    .await
+}
+
+/// The analysis build each study's stored outputs came from (the pins a restart
+/// recovers), one per study.
+pub async fn analyses(c: &mut Conn) -> Result<Vec<(String, String)>, StoreError> {
+    sqlx::query_as::<_, (String, String)>(
+        "SELECT study_id, MIN(analysis) FROM jobs WHERE analysis IS NOT NULL GROUP BY study_id",
+    )
     .fetch_all(c)
     .await
 }

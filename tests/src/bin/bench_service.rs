@@ -86,6 +86,7 @@ fn run(workers: usize, jobs: usize, max_jobs: u32, batch: bool) -> (f64, Vec<f64
                     worker_id: format!("bench-{w}").into(),
                     kinds: vec![],
                     max_jobs: None,
+                    analysis: None,
                 };
                 let mut lat = Vec::new();
                 let mut clat = Vec::new();

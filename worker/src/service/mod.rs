@@ -35,6 +35,9 @@ pub struct ServiceOptions {
     pub worker_id: String,
     /// Long-poll wait per lease request.
     pub lease_wait: Duration,
+    /// The analysis build it presents to the coordinator (default
+    /// [`crate::ANALYSIS_ID`]).
+    pub analysis_id: String,
 }
 
 /// Runs the service until `stop` is set, then returns once every thread has
@@ -196,6 +199,7 @@ fn lease_loop(
         worker_id: worker_id(opts),
         kinds,
         max_jobs: None,
+        analysis: Some(opts.analysis_id.clone()),
     };
     let mut backoff = Backoff::new();
     while !stop.load(Ordering::Relaxed) {
