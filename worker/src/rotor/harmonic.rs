@@ -18,7 +18,8 @@ use super::model::RotorModel;
 use super::newton;
 use super::params::Numerics;
 use super::residual::{
-    Conditions, LinearizeOptions, N_PARAMS, evaluate_into, linearize, output_len,
+    Conditions, LinearizeMethod, LinearizeOptions, N_PARAMS, evaluate_into, linearize_with,
+    output_len,
 };
 
 /// Fourier coefficients of the modal coordinates. Layout: coefficient index c
@@ -160,6 +161,27 @@ pub fn balance_with(
     jacobian: bool,
     parameters: [bool; N_PARAMS],
 ) -> Balance {
+    balance_using(
+        model,
+        state,
+        cond,
+        numerics,
+        jacobian,
+        parameters,
+        LinearizeMethod::default(),
+    )
+}
+
+/// [`balance_with`] with the per-azimuth linearization by the given method.
+pub fn balance_using(
+    model: &RotorModel,
+    state: &PeriodicState,
+    cond: &Conditions,
+    numerics: &Numerics,
+    jacobian: bool,
+    parameters: [bool; N_PARAMS],
+    method: LinearizeMethod,
+) -> Balance {
     let options = LinearizeOptions {
         step: numerics.fd_step,
         central: numerics.central_differences,
@@ -190,7 +212,7 @@ pub fn balance_with(
             *b = basis_function(c, psi);
         }
         let (outputs, jac) = if jacobian {
-            let lin = linearize(model, &q, &qd, &qdd, psi, cond, &options);
+            let lin = linearize_with(model, &q, &qd, &qdd, psi, cond, &options, method);
             (lin.outputs.as_slice().to_vec(), Some(lin.jacobian))
         } else {
             evaluate_into(model, &q, &qd, &qdd, psi, cond, &mut out);

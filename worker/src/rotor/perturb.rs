@@ -11,6 +11,7 @@ use super::error::RotorError;
 use super::harmonic::PeriodicState;
 use super::model::RotorModel;
 use super::params::{AircraftParams, Numerics};
+use super::residual::LinearizeMethod;
 use super::trim::{INFLOW_ONLY, Perturbation, Problem, TrimState, validate};
 
 /// The unit of work of the stability derivatives: the periodic response and
@@ -68,6 +69,18 @@ pub fn perturb(
     numerics: &Numerics,
     input: &PerturbInput,
 ) -> Result<PerturbOutput, RotorError> {
+    perturb_using(model, ac, numerics, input, LinearizeMethod::default())
+}
+
+/// [`perturb`] with the Newton Jacobian's per-azimuth linearizations taken by
+/// `method`.
+pub fn perturb_using(
+    model: &RotorModel,
+    ac: &AircraftParams,
+    numerics: &Numerics,
+    input: &PerturbInput,
+    method: LinearizeMethod,
+) -> Result<PerturbOutput, RotorError> {
     validate(ac, numerics)?;
     let problem = Problem {
         model,
@@ -75,6 +88,7 @@ pub fn perturb(
         numerics,
         perturbation: input.perturbation,
         template: PeriodicState::zeros(model.n_modes(), numerics.harmonics),
+        method,
     };
     let start = TrimState {
         response: input.trim.response.resized(numerics.harmonics),

@@ -31,7 +31,7 @@
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use super::elastic::add_elastic_forces;
+use super::elastic::{Curvatures, add_elastic_forces, deformation_at, elastic_tangent};
 use super::jet::{JVec3, Jet, carried, cross, dot, first, rot_z, second, value};
 use super::model::RotorModel;
 
@@ -310,7 +310,8 @@ pub fn evaluate_loads_into(
 
 /// Derivatives of [`evaluate_into`]'s outputs (rows: N residuals, hub force,
 /// hub moment) with respect to q, q̇, q̈ and the [`Conditions`] parameters
-/// (columns: 3N + [`N_PARAMS`]) at one azimuth, by central differences.
+/// (columns: 3N + [`N_PARAMS`]) at one azimuth: inertia and air loads by
+/// differences, the elastic forces analytically ([`LinearizeMethod`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Linearization {
     /// Outputs at the point of linearization.
@@ -367,8 +368,22 @@ impl Default for LinearizeOptions {
     }
 }
 
-/// Linearizes the residual and hub loads about (q, q̇, q̈) at azimuth ψ.
-#[allow(clippy::too_many_arguments)]
+/// How [`linearize_with`] takes the elastic part of the residual's derivatives.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LinearizeMethod {
+    /// Inertia and air loads ([`evaluate_loads_into`]) by differences; the
+    /// elastic forces, which depend on q and θ(ψ) only, by their analytic tangent
+    /// ∂Q_el/∂q ([`elastic_tangent`]) and pitch derivative ∂Q_el/∂θ
+    /// ([`elastic_pitch_derivative`]). What the Newton Jacobians use.
+    #[default]
+    AnalyticElastic,
+    /// Every column by differences of the full residual: the reference the
+    /// analytic path is tested and benchmarked against.
+    Differenced,
+}
+
+/// Linearizes the residual and hub loads about (q, q̇, q̈) at azimuth ψ
+/// ([`LinearizeMethod::AnalyticElastic`]).
 pub fn linearize(
     model: &RotorModel,
     q: &[f64],
@@ -378,6 +393,78 @@ pub fn linearize(
     cond: &Conditions,
     options: &LinearizeOptions,
 ) -> Linearization {
+    linearize_with(
+        model,
+        q,
+        qd,
+        qdd,
+        psi,
+        cond,
+        options,
+        LinearizeMethod::AnalyticElastic,
+    )
+}
+
+/// [`linearize`] by the given method.
+#[allow(clippy::too_many_arguments)]
+pub fn linearize_with(
+    model: &RotorModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    psi: f64,
+    cond: &Conditions,
+    options: &LinearizeOptions,
+    method: LinearizeMethod,
+) -> Linearization {
+    let n = model.n_modes();
+    let (mut f0, mut jac) = match method {
+        LinearizeMethod::Differenced => {
+            differenced(model, q, qd, qdd, psi, cond, options, evaluate_into)
+        }
+        LinearizeMethod::AnalyticElastic => {
+            differenced(model, q, qd, qdd, psi, cond, options, evaluate_loads_into)
+        }
+    };
+    if method == LinearizeMethod::AnalyticElastic {
+        let theta = cond.controls.pitch(psi);
+        add_elastic_forces(model, q, theta, &mut f0[..n]);
+        let mut kq = jac.view_mut((0, 0), (n, n));
+        kq += elastic_tangent(model, q, theta);
+        // θ = θ₀ + θ_1c cos ψ + θ_1s sin ψ.
+        let dtheta = [1.0, psi.cos(), psi.sin()];
+        if options.parameters[..3].iter().any(|&b| b) {
+            let kt = elastic_pitch_derivative(model, q, theta);
+            for (j, d) in dtheta.iter().enumerate() {
+                if options.parameters[j] {
+                    for k in 0..n {
+                        jac[(k, 3 * n + j)] += d * kt[k];
+                    }
+                }
+            }
+        }
+    }
+    Linearization {
+        outputs: DVector::from_vec(f0),
+        jacobian: jac,
+        n_modes: n,
+    }
+}
+
+type Evaluate = fn(&RotorModel, &[f64], &[f64], &[f64], f64, &Conditions, &mut [f64]);
+
+/// Outputs of `eval` and their derivatives by differences (see [`LinearizeOptions`]).
+#[allow(clippy::too_many_arguments)]
+fn differenced(
+    model: &RotorModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    psi: f64,
+    cond: &Conditions,
+    options: &LinearizeOptions,
+    evaluate: Evaluate,
+) -> (Vec<f64>, DMatrix<f64>) {
     let n = model.n_modes();
     let m = output_len(n);
     let mut x: Vec<f64> = [q, qd, qdd].concat();
@@ -385,7 +472,7 @@ pub fn linearize(
     let eval = |x: &[f64], out: &mut [f64]| {
         let p: [f64; N_PARAMS] = std::array::from_fn(|i| x[3 * n + i]);
         let c = Conditions::from_array(&p);
-        evaluate_into(model, &x[..n], &x[n..2 * n], &x[2 * n..3 * n], psi, &c, out);
+        evaluate(model, &x[..n], &x[n..2 * n], &x[2 * n..3 * n], psi, &c, out);
     };
     let mut f0 = vec![0.0; m];
     eval(&x, &mut f0);
@@ -413,9 +500,29 @@ pub fn linearize(
         }
         x[j] = xj;
     }
-    Linearization {
-        outputs: DVector::from_vec(f0),
-        jacobian: jac,
-        n_modes: n,
-    }
+    (f0, jac)
 }
+
+/// ∂Q_el/∂θ (m0Ω²R³ per rad and unit modal coordinate, length N) at (q; θ): the
+/// pitch turns the principal axes, ∂κ_c/∂θ = κ_f and ∂κ_f/∂θ = −κ_c (curvatures
+/// of [`elastic`](super::elastic)), so differentiating its Q_el,k gives
+/// Σ w (EI_lag − EI_flap)(κ_f ∂κ_c/∂q_k + κ_c ∂κ_f/∂q_k); the springs and the
+/// torsion do not see θ. Zero on the undeformed blade.
+pub fn elastic_pitch_derivative(model: &RotorModel, q: &[f64], theta: f64) -> Vec<f64> {
+    let mut out = vec![0.0; model.n_modes()];
+    for (p, st) in model.points().iter().zip(model.section_stiffness()) {
+        let kap = Curvatures::new(&deformation_at(q, &p.shapes), theta);
+        let (s, c) = (kap.sin, kap.cos);
+        let e = p.weight * (st.ei_lag - st.ei_flap);
+        for (o, sk) in out.iter_mut().zip(&p.shapes) {
+            let dc = sk.d2v * c + sk.d2w * s + kap.flapwise * sk.phi;
+            let df = sk.d2w * c - sk.d2v * s - kap.chordwise * sk.phi;
+            *o += e * (kap.flapwise * dc + kap.chordwise * df);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+#[path = "linearize_tests.rs"]
+mod linearize_tests;

@@ -20,12 +20,12 @@ use serde::{Deserialize, Serialize};
 
 use super::airframe::{self, BodyMotion, Loads};
 use super::error::RotorError;
-use super::harmonic::{PeriodicState, balance, balance_with};
+use super::harmonic::{PeriodicState, balance, balance_using};
 use super::jet::cross;
 use super::model::RotorModel;
 use super::newton;
 use super::params::{AircraftParams, Numerics};
-use super::residual::{Conditions, Controls, N_PARAMS};
+use super::residual::{Conditions, Controls, LinearizeMethod, N_PARAMS};
 
 /// The trim variables besides the blade harmonics.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -127,6 +127,8 @@ pub(super) struct Problem<'a> {
     pub(super) numerics: &'a Numerics,
     pub(super) perturbation: Perturbation,
     pub(super) template: PeriodicState,
+    /// How the per-azimuth linearizations of the Newton Jacobian are taken.
+    pub(super) method: LinearizeMethod,
 }
 
 impl Problem<'_> {
@@ -243,7 +245,15 @@ impl Problem<'_> {
             }
         }
         let needed: [bool; N_PARAMS] = std::array::from_fn(|k| dp.row(k).iter().any(|d| *d != 0.0));
-        let b = balance_with(self.model, &st, &cond, self.numerics, jac, needed);
+        let b = balance_using(
+            self.model,
+            &st,
+            &cond,
+            self.numerics,
+            jac,
+            needed,
+            self.method,
+        );
         let (_, eq) = self.aircraft(&b.mean_loads, &s);
         let nx = st.coefficients.len();
         let rows: Vec<usize> = (0..5).filter(|&i| free_rows(free)[i]).collect();
@@ -400,6 +410,18 @@ pub fn trim(
     numerics: &Numerics,
     guess: Option<&TrimState>,
 ) -> Result<Solved, RotorError> {
+    trim_using(model, ac, numerics, guess, LinearizeMethod::default())
+}
+
+/// [`trim`] with the Newton Jacobians' per-azimuth linearizations taken by
+/// `method` (the converged state does not depend on it beyond the tolerance).
+pub fn trim_using(
+    model: &RotorModel,
+    ac: &AircraftParams,
+    numerics: &Numerics,
+    guess: Option<&TrimState>,
+    method: LinearizeMethod,
+) -> Result<Solved, RotorError> {
     validate(ac, numerics)?;
     let resized = |g: &TrimState, h| TrimState {
         response: g.response.resized(h),
@@ -414,20 +436,21 @@ pub fn trim(
                 azimuth_points: numerics.azimuth_points.min(4 * h).max(2 * h + 1),
                 ..*numerics
             };
-            let p = trim_problem(model, ac, &coarse);
+            let p = trim_problem(model, ac, &coarse, method);
             let g = initial_guess(model, ac, &coarse);
             let g = p.solve("trim start (response and inflow)", &g, INFLOW_ONLY)?;
             let g = p.solve("trim start (coarse)", &g.state, TRIM)?;
             resized(&g.state, numerics.harmonics)
         }
     };
-    trim_problem(model, ac, numerics).solve("trim", &start, TRIM)
+    trim_problem(model, ac, numerics, method).solve("trim", &start, TRIM)
 }
 
 fn trim_problem<'a>(
     model: &'a RotorModel,
     ac: &'a AircraftParams,
     numerics: &'a Numerics,
+    method: LinearizeMethod,
 ) -> Problem<'a> {
     Problem {
         model,
@@ -435,6 +458,7 @@ fn trim_problem<'a>(
         numerics,
         perturbation: Perturbation::default(),
         template: PeriodicState::zeros(model.n_modes(), numerics.harmonics),
+        method,
     }
 }
 
@@ -485,6 +509,7 @@ mod tests {
                 ..Perturbation::default()
             },
             template: start.response.clone(),
+            method: LinearizeMethod::default(),
         };
         let base = scalars(&start);
         for free in [TRIM, INFLOW_ONLY] {
