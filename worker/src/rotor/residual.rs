@@ -371,19 +371,21 @@ impl Default for LinearizeOptions {
 /// How [`linearize_with`] takes the elastic part of the residual's derivatives.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum LinearizeMethod {
-    /// Inertia and air loads ([`evaluate_loads_into`]) by differences; the
-    /// elastic forces, which depend on q and θ(ψ) only, by their analytic tangent
-    /// ∂Q_el/∂q ([`elastic_tangent`]) and pitch derivative ∂Q_el/∂θ
+    /// The q and q̇ columns of inertia and air loads ([`evaluate_loads_into`])
+    /// and the parameter columns by differences; the q̈ columns analytically (the
+    /// outputs are affine in q̈, [`mass`](self::mass)); the elastic forces, which
+    /// depend on q and θ(ψ) only, by their analytic tangent ∂Q_el/∂q
+    /// ([`elastic_tangent`]) and pitch derivative ∂Q_el/∂θ
     /// ([`elastic_pitch_derivative`]). What the Newton Jacobians use.
     #[default]
-    AnalyticElastic,
+    Hybrid,
     /// Every column by differences of the full residual: the reference the
     /// analytic path is tested and benchmarked against.
     Differenced,
 }
 
 /// Linearizes the residual and hub loads about (q, q̇, q̈) at azimuth ψ
-/// ([`LinearizeMethod::AnalyticElastic`]).
+/// ([`LinearizeMethod::Hybrid`]).
 pub fn linearize(
     model: &RotorModel,
     q: &[f64],
@@ -401,7 +403,7 @@ pub fn linearize(
         psi,
         cond,
         options,
-        LinearizeMethod::AnalyticElastic,
+        LinearizeMethod::Hybrid,
     )
 }
 
@@ -420,14 +422,23 @@ pub fn linearize_with(
     let n = model.n_modes();
     let (mut f0, mut jac) = match method {
         LinearizeMethod::Differenced => {
-            differenced(model, q, qd, qdd, psi, cond, options, evaluate_into)
+            differenced(model, q, qd, qdd, psi, cond, options, evaluate_into, true)
         }
-        LinearizeMethod::AnalyticElastic => {
-            differenced(model, q, qd, qdd, psi, cond, options, evaluate_loads_into)
-        }
+        LinearizeMethod::Hybrid => differenced(
+            model,
+            q,
+            qd,
+            qdd,
+            psi,
+            cond,
+            options,
+            evaluate_loads_into,
+            false,
+        ),
     };
-    if method == LinearizeMethod::AnalyticElastic {
+    if method == LinearizeMethod::Hybrid {
         let theta = cond.controls.pitch(psi);
+        mass::write_mass_columns(model, q, psi, theta, &mut jac, 2 * n);
         add_elastic_forces(model, q, theta, &mut f0[..n]);
         let mut kq = jac.view_mut((0, 0), (n, n));
         kq += elastic_tangent(model, q, theta);
@@ -453,7 +464,8 @@ pub fn linearize_with(
 
 type Evaluate = fn(&RotorModel, &[f64], &[f64], &[f64], f64, &Conditions, &mut [f64]);
 
-/// Outputs of `eval` and their derivatives by differences (see [`LinearizeOptions`]).
+/// Outputs of `evaluate` and their derivatives by differences (see
+/// [`LinearizeOptions`]); the q̈ columns are left zero unless `with_qdd`.
 #[allow(clippy::too_many_arguments)]
 fn differenced(
     model: &RotorModel,
@@ -464,6 +476,7 @@ fn differenced(
     cond: &Conditions,
     options: &LinearizeOptions,
     evaluate: Evaluate,
+    with_qdd: bool,
 ) -> (Vec<f64>, DMatrix<f64>) {
     let n = model.n_modes();
     let m = output_len(n);
@@ -480,7 +493,12 @@ fn differenced(
     let (mut fp, mut fm) = (vec![0.0; m], vec![0.0; m]);
     let (step, central) = (options.step, options.central);
     for j in 0..x.len() {
-        if j >= 3 * n && !options.parameters[j - 3 * n] {
+        let skipped = if j >= 3 * n {
+            !options.parameters[j - 3 * n]
+        } else {
+            j >= 2 * n && !with_qdd
+        };
+        if skipped {
             continue;
         }
         let xj = x[j];
@@ -523,6 +541,6 @@ pub fn elastic_pitch_derivative(model: &RotorModel, q: &[f64], theta: f64) -> Ve
     out
 }
 
+mod mass;
 #[cfg(test)]
-#[path = "linearize_tests.rs"]
-mod linearize_tests;
+mod tests;

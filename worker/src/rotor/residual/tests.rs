@@ -1,5 +1,5 @@
-//! The analytic elastic part of the per-azimuth linearization
-//! ([`LinearizeMethod::AnalyticElastic`]) against the full residual differenced
+//! The per-azimuth linearization with its elastic part and its q̈ columns
+//! analytic ([`LinearizeMethod::Hybrid`]) against the full residual differenced
 //! ([`LinearizeMethod::Differenced`]), and the trim and re-solve that use it
 //! against the same solves with the differenced Jacobian.
 
@@ -15,8 +15,8 @@ use crate::rotor::trim::{INFLOW_ONLY, Perturbation, Problem, Solved, trim_using}
 
 /// The baseline soft in-plane FE blade (flap 1.12, lag 0.73, torsion 3.2 per
 /// rev, six coupled rotating modes) with the CG and the AC off the elastic axis
-/// (x_I = 0.005, x_A = −0.003), so that inertia, aerodynamics and elasticity
-/// all couple bending and torsion.
+/// (x_I = 0.005, x_A = −0.003) and k_m1 = k_m2/3, so that inertia,
+/// aerodynamics and elasticity all couple bending and torsion.
 fn offset_fe_model() -> &'static RotorModel {
     static MODEL: OnceLock<RotorModel> = OnceLock::new();
     MODEL.get_or_init(|| {
@@ -38,6 +38,9 @@ fn offset_fe_model() -> &'static RotorModel {
         for s in &mut props.sections {
             s.x_i = 0.005;
             s.x_a = -0.003;
+            // The baseline has k_m1 = 0; a flapwise radius of gyration a third of
+            // the chordwise one exercises the e_ζ inertia terms.
+            s.k_m1 = s.k_m2 / 3.0;
         }
         let modes = rotating_modes(&props, &opts).expect("modes");
         RotorModel::new(
@@ -79,7 +82,7 @@ fn block_error(
 /// (ε|R|/h ≈ 1e-10 |R|) bound the agreement; 1e-8 relative per block leaves a
 /// factor ~10 to the round-off of the largest residual entries.
 #[test]
-fn analytic_elastic_jacobian_equals_differenced_per_block() {
+fn hybrid_jacobian_equals_differenced_per_block() {
     let model = offset_fe_model();
     let n = model.n_modes();
     let amp = |k: usize, phase: f64| 0.03 / mode_scale(model, k) * (1.3 * k as f64 + phase).cos();
@@ -107,7 +110,7 @@ fn analytic_elastic_jacobian_equals_differenced_per_block() {
     let psi = 0.7;
     let lin = |m| linearize_with(model, &q, &qd, &qdd, psi, &cond, &options, m);
     let (a, d) = (
-        lin(LinearizeMethod::AnalyticElastic),
+        lin(LinearizeMethod::Hybrid),
         lin(LinearizeMethod::Differenced),
     );
     let out = (a.outputs.clone() - &d.outputs).amax() / d.outputs.amax();
@@ -119,7 +122,10 @@ fn analytic_elastic_jacobian_equals_differenced_per_block() {
         ("M", (0, n), (2 * n, n)),
         ("θ₀, θ_1c, θ_1s", (0, n), (3 * n, 3)),
         ("λ_i, V, ω, A", (0, n), (3 * n + 3, N_PARAMS - 3)),
-        ("hub loads", (n, 6), (0, 3 * n + N_PARAMS)),
+        ("hub loads: q", (n, 6), (0, n)),
+        ("hub loads: q̇", (n, 6), (n, n)),
+        ("hub loads: q̈", (n, 6), (2 * n, n)),
+        ("hub loads: parameters", (n, 6), (3 * n, N_PARAMS)),
     ];
     for (name, rows, cols) in blocks {
         let (err, size) = block_error(&a, &d, rows, cols);
@@ -127,8 +133,9 @@ fn analytic_elastic_jacobian_equals_differenced_per_block() {
         assert!(err < 1e-8, "{name}: {err:.2e}");
     }
     assert_eq!(a.jacobian.shape(), (m, 3 * n + N_PARAMS));
-    // Not a trivial agreement: the elastic part is most of K, and its pitch
-    // derivative a sizeable part of the pitch columns.
+    // Not a trivial agreement: the elastic part is most of K, its pitch
+    // derivative a sizeable part of the pitch columns, and the q̈ columns of the
+    // hub loads are not small against the others.
     let theta = cond.controls.pitch(psi);
     let kel = elastic_tangent(model, &q, theta);
     assert!(kel.amax() > 0.5 * d.stiffness().amax());
@@ -139,6 +146,8 @@ fn analytic_elastic_jacobian_equals_differenced_per_block() {
         kt.amax()
     );
     assert!(kt.amax() > 1e-3 * pitch_cols);
+    let hub_mass = d.jacobian.view((n, 2 * n), (6, n)).amax();
+    assert!(hub_mass > 1e-3 * d.jacobian.rows(n, 6).amax());
 }
 
 /// ∂Q_el/∂θ against central differences of the elastic forces in θ (step 1e-5:
@@ -216,7 +225,7 @@ fn trim_and_resolve_agree_with_differenced_jacobian() {
     let numerics = Numerics::default();
     let solve = |m| trim_using(model, &ac, &numerics, None, m).expect("trim");
     let (a, d) = (
-        solve(LinearizeMethod::AnalyticElastic),
+        solve(LinearizeMethod::Hybrid),
         solve(LinearizeMethod::Differenced),
     );
     let (dr, ds) = (response_difference(&a, &d), scalar_difference(&a, &d));
@@ -250,7 +259,7 @@ fn trim_and_resolve_agree_with_differenced_jacobian() {
             .expect("re-solve")
         };
         let (a, r) = (
-            resolve(LinearizeMethod::AnalyticElastic),
+            resolve(LinearizeMethod::Hybrid),
             resolve(LinearizeMethod::Differenced),
         );
         let (dr, ds) = (response_difference(&a, &r), scalar_difference(&a, &r));
