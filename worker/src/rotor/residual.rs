@@ -28,12 +28,13 @@
 //! twist, and the components of flap, lag and body rates along the span).
 //! Gravity on the blade is neglected.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
-use super::elastic::{Curvatures, add_elastic_forces, deformation_at, elastic_tangent};
+use super::elastic::add_elastic_forces;
 use super::jet::{JVec3, Jet, carried, cross, dot, first, rot_z, second, value};
 use super::model::RotorModel;
+use sums::ModalSums;
 
 /// Blade pitch controls θ = θ₀ + θ_1c cos ψ + θ_1s sin ψ (rad).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -183,6 +184,18 @@ pub fn evaluate_loads_into(
     cond: &Conditions,
     out: &mut [f64],
 ) {
+    let sums = ModalSums::new(model, q, qd, qdd);
+    loads_from_sums(model, &sums, psi, cond, out);
+}
+
+/// [`evaluate_loads_into`] from the modal sums of the deformation.
+fn loads_from_sums(
+    model: &RotorModel,
+    sums: &ModalSums,
+    psi: f64,
+    cond: &Conditions,
+    out: &mut [f64],
+) {
     let n = model.n_modes();
     let rp = &model.rotor;
     let k_aero = rp.aero_factor();
@@ -192,36 +205,16 @@ pub fn evaluate_loads_into(
     let hub = &cond.hub;
     let omega = hub.angular_velocity;
     out.iter_mut().for_each(|x| *x = 0.0);
-    let qj: Vec<Jet> = (0..n).map(|k| Jet::new(q[k], qd[k], qdd[k])).collect();
     let (spsi, cpsi) = Jet::new(psi, 1.0, 0.0).sin_cos();
     let c = &cond.controls;
     let theta = Jet::constant(c.theta_0) + cpsi.scale(c.theta_1c) + spsi.scale(c.theta_1s);
     let (sp, cp) = (spsi.v, cpsi.v);
     let to_blade = |y: [f64; 3]| [cp * y[0] + sp * y[1], -sp * y[0] + cp * y[1], y[2]];
-    let mut g = vec![0.0; n];
     let mut force = [0.0; 3];
     let mut moment = [0.0; 3];
-    for p in model.points() {
-        let z = Jet::default();
-        let (mut v, mut w, mut dv, mut dw, mut ph) = (z, z, z, z, z);
-        for (qk, s) in qj.iter().zip(&p.shapes) {
-            v = v + qk.scale(s.v);
-            w = w + qk.scale(s.w);
-            dv = dv + qk.scale(s.dv);
-            dw = dw + qk.scale(s.dw);
-            ph = ph + qk.scale(s.phi);
-        }
-        let mut u = z;
-        for k in 0..n {
-            let row = &p.foreshortening[k * n..(k + 1) * n];
-            let gk = row
-                .iter()
-                .zip(&qj)
-                .fold(z, |acc, (gkl, ql)| acc + ql.scale(*gkl));
-            u = u + qj[k] * gk;
-            g[k] = gk.v;
-        }
-        let u = u.scale(-0.5);
+    for (i, p) in model.points().iter().enumerate() {
+        let [v, w, dv, dw, ph, u] = sums.jets[i];
+        let g = &sums.g[i * n..(i + 1) * n];
         let (sa, ca) = dv.sin_cos();
         let (sb, cb) = dw.sin_cos();
         let (sc, cc) = (theta + ph).sin_cos();
@@ -308,239 +301,13 @@ pub fn evaluate_loads_into(
     out[n + 3..n + 6].copy_from_slice(&moment);
 }
 
-/// Derivatives of [`evaluate_into`]'s outputs (rows: N residuals, hub force,
-/// hub moment) with respect to q, q̇, q̈ and the [`Conditions`] parameters
-/// (columns: 3N + [`N_PARAMS`]) at one azimuth: inertia and air loads by
-/// differences, the elastic forces analytically ([`LinearizeMethod`]).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Linearization {
-    /// Outputs at the point of linearization.
-    pub outputs: DVector<f64>,
-    /// (N + 6) × (3N + N_PARAMS).
-    pub jacobian: DMatrix<f64>,
-    pub n_modes: usize,
-}
-
-impl Linearization {
-    /// ∂R/∂q̈ (N×N): the mass matrix at this azimuth.
-    pub fn mass(&self) -> DMatrix<f64> {
-        let n = self.n_modes;
-        self.jacobian.view((0, 2 * n), (n, n)).into_owned()
-    }
-    /// ∂R/∂q̇ (N×N).
-    pub fn damping(&self) -> DMatrix<f64> {
-        let n = self.n_modes;
-        self.jacobian.view((0, n), (n, n)).into_owned()
-    }
-    /// ∂R/∂q (N×N).
-    pub fn stiffness(&self) -> DMatrix<f64> {
-        let n = self.n_modes;
-        self.jacobian.view((0, 0), (n, n)).into_owned()
-    }
-    /// ∂R/∂p (N×N_PARAMS).
-    pub fn parameters(&self) -> DMatrix<f64> {
-        let n = self.n_modes;
-        self.jacobian.view((0, 3 * n), (n, N_PARAMS)).into_owned()
-    }
-}
-
-/// Options of [`linearize`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct LinearizeOptions {
-    /// Relative step: h = step·max(1, |x|).
-    pub step: f64,
-    /// Central (O(h²)) or forward (O(h), half the cost) differences. The residual
-    /// is affine in q̈, so the mass matrix is exact either way up to round-off.
-    pub central: bool,
-    /// Which [`Conditions`] parameters to differentiate (the others' columns stay
-    /// zero); the q, q̇, q̈ columns are always computed.
-    pub parameters: [bool; N_PARAMS],
-}
-
-impl Default for LinearizeOptions {
-    /// Central differences, step 1e-6, state columns only (M, C, K).
-    fn default() -> Self {
-        Self {
-            step: 1e-6,
-            central: true,
-            parameters: [false; N_PARAMS],
-        }
-    }
-}
-
-/// How [`linearize_with`] takes the elastic part of the residual's derivatives.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum LinearizeMethod {
-    /// The q and q̇ columns of inertia and air loads ([`evaluate_loads_into`])
-    /// and the parameter columns by differences; the q̈ columns analytically (the
-    /// outputs are affine in q̈, [`mass`](self::mass)); the elastic forces, which
-    /// depend on q and θ(ψ) only, by their analytic tangent ∂Q_el/∂q
-    /// ([`elastic_tangent`]) and pitch derivative ∂Q_el/∂θ
-    /// ([`elastic_pitch_derivative`]). What the Newton Jacobians use.
-    #[default]
-    Hybrid,
-    /// Every column by differences of the full residual: the reference the
-    /// analytic path is tested and benchmarked against.
-    Differenced,
-}
-
-/// Linearizes the residual and hub loads about (q, q̇, q̈) at azimuth ψ
-/// ([`LinearizeMethod::Hybrid`]).
-pub fn linearize(
-    model: &RotorModel,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-    psi: f64,
-    cond: &Conditions,
-    options: &LinearizeOptions,
-) -> Linearization {
-    linearize_with(
-        model,
-        q,
-        qd,
-        qdd,
-        psi,
-        cond,
-        options,
-        LinearizeMethod::Hybrid,
-    )
-}
-
-/// [`linearize`] by the given method.
-#[allow(clippy::too_many_arguments)]
-pub fn linearize_with(
-    model: &RotorModel,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-    psi: f64,
-    cond: &Conditions,
-    options: &LinearizeOptions,
-    method: LinearizeMethod,
-) -> Linearization {
-    let n = model.n_modes();
-    let (mut f0, mut jac) = match method {
-        LinearizeMethod::Differenced => {
-            differenced(model, q, qd, qdd, psi, cond, options, evaluate_into, true)
-        }
-        LinearizeMethod::Hybrid => differenced(
-            model,
-            q,
-            qd,
-            qdd,
-            psi,
-            cond,
-            options,
-            evaluate_loads_into,
-            false,
-        ),
-    };
-    if method == LinearizeMethod::Hybrid {
-        let theta = cond.controls.pitch(psi);
-        mass::write_mass_columns(model, q, psi, theta, &mut jac, 2 * n);
-        add_elastic_forces(model, q, theta, &mut f0[..n]);
-        let mut kq = jac.view_mut((0, 0), (n, n));
-        kq += elastic_tangent(model, q, theta);
-        // θ = θ₀ + θ_1c cos ψ + θ_1s sin ψ.
-        let dtheta = [1.0, psi.cos(), psi.sin()];
-        if options.parameters[..3].iter().any(|&b| b) {
-            let kt = elastic_pitch_derivative(model, q, theta);
-            for (j, d) in dtheta.iter().enumerate() {
-                if options.parameters[j] {
-                    for k in 0..n {
-                        jac[(k, 3 * n + j)] += d * kt[k];
-                    }
-                }
-            }
-        }
-    }
-    Linearization {
-        outputs: DVector::from_vec(f0),
-        jacobian: jac,
-        n_modes: n,
-    }
-}
-
-type Evaluate = fn(&RotorModel, &[f64], &[f64], &[f64], f64, &Conditions, &mut [f64]);
-
-/// Outputs of `evaluate` and their derivatives by differences (see
-/// [`LinearizeOptions`]); the q̈ columns are left zero unless `with_qdd`.
-#[allow(clippy::too_many_arguments)]
-fn differenced(
-    model: &RotorModel,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-    psi: f64,
-    cond: &Conditions,
-    options: &LinearizeOptions,
-    evaluate: Evaluate,
-    with_qdd: bool,
-) -> (Vec<f64>, DMatrix<f64>) {
-    let n = model.n_modes();
-    let m = output_len(n);
-    let mut x: Vec<f64> = [q, qd, qdd].concat();
-    x.extend_from_slice(&cond.to_array());
-    let eval = |x: &[f64], out: &mut [f64]| {
-        let p: [f64; N_PARAMS] = std::array::from_fn(|i| x[3 * n + i]);
-        let c = Conditions::from_array(&p);
-        evaluate(model, &x[..n], &x[n..2 * n], &x[2 * n..3 * n], psi, &c, out);
-    };
-    let mut f0 = vec![0.0; m];
-    eval(&x, &mut f0);
-    let mut jac = DMatrix::zeros(m, x.len());
-    let (mut fp, mut fm) = (vec![0.0; m], vec![0.0; m]);
-    let (step, central) = (options.step, options.central);
-    for j in 0..x.len() {
-        let skipped = if j >= 3 * n {
-            !options.parameters[j - 3 * n]
-        } else {
-            j >= 2 * n && !with_qdd
-        };
-        if skipped {
-            continue;
-        }
-        let xj = x[j];
-        let h = step * xj.abs().max(1.0);
-        x[j] = xj + h;
-        eval(&x, &mut fp);
-        if central {
-            x[j] = xj - h;
-            eval(&x, &mut fm);
-            for i in 0..m {
-                jac[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
-            }
-        } else {
-            for i in 0..m {
-                jac[(i, j)] = (fp[i] - f0[i]) / h;
-            }
-        }
-        x[j] = xj;
-    }
-    (f0, jac)
-}
-
-/// ∂Q_el/∂θ (m0Ω²R³ per rad and unit modal coordinate, length N) at (q; θ): the
-/// pitch turns the principal axes, ∂κ_c/∂θ = κ_f and ∂κ_f/∂θ = −κ_c (curvatures
-/// of [`elastic`](super::elastic)), so differentiating its Q_el,k gives
-/// Σ w (EI_lag − EI_flap)(κ_f ∂κ_c/∂q_k + κ_c ∂κ_f/∂q_k); the springs and the
-/// torsion do not see θ. Zero on the undeformed blade.
-pub fn elastic_pitch_derivative(model: &RotorModel, q: &[f64], theta: f64) -> Vec<f64> {
-    let mut out = vec![0.0; model.n_modes()];
-    for (p, st) in model.points().iter().zip(model.section_stiffness()) {
-        let kap = Curvatures::new(&deformation_at(q, &p.shapes), theta);
-        let (s, c) = (kap.sin, kap.cos);
-        let e = p.weight * (st.ei_lag - st.ei_flap);
-        for (o, sk) in out.iter_mut().zip(&p.shapes) {
-            let dc = sk.d2v * c + sk.d2w * s + kap.flapwise * sk.phi;
-            let df = sk.d2w * c - sk.d2v * s - kap.chordwise * sk.phi;
-            *o += e * (kap.flapwise * dc + kap.chordwise * df);
-        }
-    }
-    out
-}
-
+mod linearize;
 mod mass;
+mod sums;
 #[cfg(test)]
 mod tests;
+
+pub use linearize::{
+    Linearization, LinearizeMethod, LinearizeOptions, elastic_pitch_derivative, linearize,
+    linearize_with,
+};

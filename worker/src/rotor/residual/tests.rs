@@ -9,7 +9,7 @@ use super::*;
 use crate::blade::{
     FrequencyTargets, ModesOptions, TuningOptions, baseline_blade, rotating_modes, tune_stiffness,
 };
-use crate::rotor::elastic::elastic_forces;
+use crate::rotor::elastic::{elastic_forces, elastic_tangent};
 use crate::rotor::params::{AircraftParams, Numerics, RotorParams};
 use crate::rotor::trim::{INFLOW_ONLY, Perturbation, Problem, Solved, trim_using};
 

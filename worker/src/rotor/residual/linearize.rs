@@ -1,0 +1,292 @@
+//! The per-azimuth linearization of the residual and hub loads: M, C, K and the
+//! parameter derivatives that the harmonic-balance Newton Jacobians are
+//! assembled from ([`LinearizeMethod`]).
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use super::super::elastic::{Curvatures, add_elastic_forces, deformation_at, elastic_tangent};
+use super::super::model::RotorModel;
+use super::sums::ModalSums;
+use super::{Conditions, N_PARAMS, evaluate_into, loads_from_sums, mass, output_len};
+
+/// Derivatives of [`evaluate_into`]'s outputs (rows: N residuals, hub force,
+/// hub moment) with respect to q, q̇, q̈ and the [`Conditions`] parameters
+/// (columns: 3N + [`N_PARAMS`]) at one azimuth: inertia and air loads by
+/// differences, the elastic forces analytically ([`LinearizeMethod`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Linearization {
+    /// Outputs at the point of linearization.
+    pub outputs: DVector<f64>,
+    /// (N + 6) × (3N + N_PARAMS).
+    pub jacobian: DMatrix<f64>,
+    pub n_modes: usize,
+}
+
+impl Linearization {
+    /// ∂R/∂q̈ (N×N): the mass matrix at this azimuth.
+    pub fn mass(&self) -> DMatrix<f64> {
+        let n = self.n_modes;
+        self.jacobian.view((0, 2 * n), (n, n)).into_owned()
+    }
+    /// ∂R/∂q̇ (N×N).
+    pub fn damping(&self) -> DMatrix<f64> {
+        let n = self.n_modes;
+        self.jacobian.view((0, n), (n, n)).into_owned()
+    }
+    /// ∂R/∂q (N×N).
+    pub fn stiffness(&self) -> DMatrix<f64> {
+        let n = self.n_modes;
+        self.jacobian.view((0, 0), (n, n)).into_owned()
+    }
+    /// ∂R/∂p (N×N_PARAMS).
+    pub fn parameters(&self) -> DMatrix<f64> {
+        let n = self.n_modes;
+        self.jacobian.view((0, 3 * n), (n, N_PARAMS)).into_owned()
+    }
+}
+
+/// Options of [`linearize`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LinearizeOptions {
+    /// Relative step: h = step·max(1, |x|).
+    pub step: f64,
+    /// Central (O(h²)) or forward (O(h), half the cost) differences. The residual
+    /// is affine in q̈, so the mass matrix is exact either way up to round-off.
+    pub central: bool,
+    /// Which [`Conditions`] parameters to differentiate (the others' columns stay
+    /// zero); the q, q̇, q̈ columns are always computed.
+    pub parameters: [bool; N_PARAMS],
+}
+
+impl Default for LinearizeOptions {
+    /// Central differences, step 1e-6, state columns only (M, C, K).
+    fn default() -> Self {
+        Self {
+            step: 1e-6,
+            central: true,
+            parameters: [false; N_PARAMS],
+        }
+    }
+}
+
+/// How [`linearize_with`] takes the elastic part of the residual's derivatives.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LinearizeMethod {
+    /// The q and q̇ columns of inertia and air loads ([`evaluate_loads_into`])
+    /// and the parameter columns by differences; the q̈ columns analytically (the
+    /// outputs are affine in q̈, [`mass`](self::mass)); the elastic forces, which
+    /// depend on q and θ(ψ) only, by their analytic tangent ∂Q_el/∂q
+    /// ([`elastic_tangent`]) and pitch derivative ∂Q_el/∂θ
+    /// ([`elastic_pitch_derivative`]). What the Newton Jacobians use.
+    #[default]
+    Hybrid,
+    /// Every column by differences of the full residual: the reference the
+    /// analytic path is tested and benchmarked against.
+    Differenced,
+}
+
+/// Linearizes the residual and hub loads about (q, q̇, q̈) at azimuth ψ
+/// ([`LinearizeMethod::Hybrid`]).
+pub fn linearize(
+    model: &RotorModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    psi: f64,
+    cond: &Conditions,
+    options: &LinearizeOptions,
+) -> Linearization {
+    linearize_with(
+        model,
+        q,
+        qd,
+        qdd,
+        psi,
+        cond,
+        options,
+        LinearizeMethod::Hybrid,
+    )
+}
+
+/// [`linearize`] by the given method.
+#[allow(clippy::too_many_arguments)]
+pub fn linearize_with(
+    model: &RotorModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    psi: f64,
+    cond: &Conditions,
+    options: &LinearizeOptions,
+    method: LinearizeMethod,
+) -> Linearization {
+    let n = model.n_modes();
+    let (mut f0, mut jac) = match method {
+        LinearizeMethod::Differenced => differenced(model, q, qd, qdd, psi, cond, options),
+        LinearizeMethod::Hybrid => differenced_loads(model, q, qd, qdd, psi, cond, options),
+    };
+    if method == LinearizeMethod::Hybrid {
+        let theta = cond.controls.pitch(psi);
+        mass::write_mass_columns(model, q, psi, theta, &mut jac, 2 * n);
+        add_elastic_forces(model, q, theta, &mut f0[..n]);
+        let mut kq = jac.view_mut((0, 0), (n, n));
+        kq += elastic_tangent(model, q, theta);
+        // θ = θ₀ + θ_1c cos ψ + θ_1s sin ψ.
+        let dtheta = [1.0, psi.cos(), psi.sin()];
+        if options.parameters[..3].iter().any(|&b| b) {
+            let kt = elastic_pitch_derivative(model, q, theta);
+            for (j, d) in dtheta.iter().enumerate() {
+                if options.parameters[j] {
+                    for k in 0..n {
+                        jac[(k, 3 * n + j)] += d * kt[k];
+                    }
+                }
+            }
+        }
+    }
+    Linearization {
+        outputs: DVector::from_vec(f0),
+        jacobian: jac,
+        n_modes: n,
+    }
+}
+
+/// The outputs of [`evaluate_into`] and all their derivatives by differences
+/// (see [`LinearizeOptions`]).
+#[allow(clippy::too_many_arguments)]
+fn differenced(
+    model: &RotorModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    psi: f64,
+    cond: &Conditions,
+    options: &LinearizeOptions,
+) -> (Vec<f64>, DMatrix<f64>) {
+    let n = model.n_modes();
+    let m = output_len(n);
+    let mut x: Vec<f64> = [q, qd, qdd].concat();
+    x.extend_from_slice(&cond.to_array());
+    let eval = |x: &[f64], out: &mut [f64]| {
+        let p: [f64; N_PARAMS] = std::array::from_fn(|i| x[3 * n + i]);
+        let c = Conditions::from_array(&p);
+        evaluate_into(model, &x[..n], &x[n..2 * n], &x[2 * n..3 * n], psi, &c, out);
+    };
+    let mut f0 = vec![0.0; m];
+    eval(&x, &mut f0);
+    let mut jac = DMatrix::zeros(m, x.len());
+    let (mut fp, mut fm) = (vec![0.0; m], vec![0.0; m]);
+    let (step, central) = (options.step, options.central);
+    for j in 0..x.len() {
+        if j >= 3 * n && !options.parameters[j - 3 * n] {
+            continue;
+        }
+        let xj = x[j];
+        let h = step * xj.abs().max(1.0);
+        x[j] = xj + h;
+        eval(&x, &mut fp);
+        if central {
+            x[j] = xj - h;
+            eval(&x, &mut fm);
+            for i in 0..m {
+                jac[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+            }
+        } else {
+            for i in 0..m {
+                jac[(i, j)] = (fp[i] - f0[i]) / h;
+            }
+        }
+        x[j] = xj;
+    }
+    (f0, jac)
+}
+
+/// The outputs of [`evaluate_loads_into`](super::evaluate_loads_into) and their
+/// q, q̇ and parameter columns by differences (see [`LinearizeOptions`]), the
+/// modal sums moved by each step rather than summed again ([`ModalSums`]); the
+/// q̈ columns are left zero.
+fn differenced_loads(
+    model: &RotorModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    psi: f64,
+    cond: &Conditions,
+    options: &LinearizeOptions,
+) -> (Vec<f64>, DMatrix<f64>) {
+    let n = model.n_modes();
+    let m = output_len(n);
+    let base = ModalSums::new(model, q, qd, qdd);
+    let mut f0 = vec![0.0; m];
+    loads_from_sums(model, &base, psi, cond, &mut f0);
+    let mut jac = DMatrix::zeros(m, 3 * n + N_PARAMS);
+    let (mut fp, mut fm) = (vec![0.0; m], vec![0.0; m]);
+    let (step, central) = (options.step, options.central);
+    let mut x: Vec<f64> = [q, qd].concat();
+    // Column j from the outputs at +h_p (fp) and, if central, at −h_m (fm).
+    let column = |jac: &mut DMatrix<f64>, j: usize, hp: f64, hm: f64, fp: &[f64], fm: &[f64]| {
+        for i in 0..m {
+            jac[(i, j)] = if central {
+                (fp[i] - fm[i]) / (hp + hm)
+            } else {
+                (fp[i] - f0[i]) / hp
+            };
+        }
+    };
+    for j in 0..2 * n {
+        let (l, rate) = (j % n, j >= n);
+        let xj = x[j];
+        let h = step * xj.abs().max(1.0);
+        // The steps as represented, so that the sums and the coordinates agree.
+        x[j] = xj + h;
+        let hp = x[j] - xj;
+        let s = base.moved(model, l, hp, rate, &x[..n], &x[n..], qdd);
+        loads_from_sums(model, &s, psi, cond, &mut fp);
+        let mut hm = 0.0;
+        if central {
+            x[j] = xj - h;
+            hm = xj - x[j];
+            let s = base.moved(model, l, -hm, rate, &x[..n], &x[n..], qdd);
+            loads_from_sums(model, &s, psi, cond, &mut fm);
+        }
+        x[j] = xj;
+        column(&mut jac, j, hp, hm, &fp, &fm);
+    }
+    let p = cond.to_array();
+    for j in (0..N_PARAMS).filter(|&j| options.parameters[j]) {
+        let h = step * p[j].abs().max(1.0);
+        let mut pp = p;
+        pp[j] = p[j] + h;
+        let hp = pp[j] - p[j];
+        loads_from_sums(model, &base, psi, &Conditions::from_array(&pp), &mut fp);
+        let mut hm = 0.0;
+        if central {
+            pp[j] = p[j] - h;
+            hm = p[j] - pp[j];
+            loads_from_sums(model, &base, psi, &Conditions::from_array(&pp), &mut fm);
+        }
+        column(&mut jac, 3 * n + j, hp, hm, &fp, &fm);
+    }
+    (f0, jac)
+}
+
+/// ∂Q_el/∂θ (m0Ω²R³ per rad and unit modal coordinate, length N) at (q; θ): the
+/// pitch turns the principal axes, ∂κ_c/∂θ = κ_f and ∂κ_f/∂θ = −κ_c (curvatures
+/// of [`elastic`](super::elastic)), so differentiating its Q_el,k gives
+/// Σ w (EI_lag − EI_flap)(κ_f ∂κ_c/∂q_k + κ_c ∂κ_f/∂q_k); the springs and the
+/// torsion do not see θ. Zero on the undeformed blade.
+pub fn elastic_pitch_derivative(model: &RotorModel, q: &[f64], theta: f64) -> Vec<f64> {
+    let mut out = vec![0.0; model.n_modes()];
+    for (p, st) in model.points().iter().zip(model.section_stiffness()) {
+        let kap = Curvatures::new(&deformation_at(q, &p.shapes), theta);
+        let (s, c) = (kap.sin, kap.cos);
+        let e = p.weight * (st.ei_lag - st.ei_flap);
+        for (o, sk) in out.iter_mut().zip(&p.shapes) {
+            let dc = sk.d2v * c + sk.d2w * s + kap.flapwise * sk.phi;
+            let df = sk.d2w * c - sk.d2v * s - kap.chordwise * sk.phi;
+            *o += e * (kap.flapwise * dc + kap.chordwise * df);
+        }
+    }
+    out
+}
