@@ -15,6 +15,8 @@
 //! The steady rotor loads are N_b times the revolution-mean of one blade's hub
 //! loads (the N_b/rev harmonics cancel in the sum over the blades).
 
+use std::cell::RefCell;
+
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
@@ -218,6 +220,7 @@ impl Problem<'_> {
         (st, s)
     }
 
+    #[cfg(test)]
     fn residual(
         &self,
         y: &DVector<f64>,
@@ -225,6 +228,18 @@ impl Problem<'_> {
         free: &Free,
         jac: bool,
     ) -> (DVector<f64>, DMatrix<f64>) {
+        let (r, j, _) = self.evaluate(y, base, free, jac);
+        (r, j)
+    }
+
+    /// [`residual`](Self::residual) and the mean per-blade hub loads it came from.
+    fn evaluate(
+        &self,
+        y: &DVector<f64>,
+        base: &[f64; 5],
+        free: &Free,
+        jac: bool,
+    ) -> (DVector<f64>, DMatrix<f64>, [f64; 6]) {
         let (st, s) = self.split(y, base, free);
         let cond = self.conditions(&s);
         // d(conditions)/d(scalars) by differences of the cheap kinematics.
@@ -265,7 +280,7 @@ impl Problem<'_> {
             r[nx + k] = eq[i];
         }
         if !jac {
-            return (r, DMatrix::zeros(0, 0));
+            return (r, DMatrix::zeros(0, 0), b.mean_loads);
         }
         // The direct dependence of the aircraft equations on the scalars.
         let mut deq = DMatrix::zeros(5, 5);
@@ -298,7 +313,7 @@ impl Problem<'_> {
                 j[(nx + k, nx + c)] = deq_ds[(row, i)];
             }
         }
-        (r, j)
+        (r, j, b.mean_loads)
     }
 
     pub(super) fn solve(
@@ -319,13 +334,24 @@ impl Problem<'_> {
             "inflow",
         ];
         let cols: Vec<usize> = (0..5).filter(|&i| free[i]).collect();
+        // The mean hub loads at the last point evaluated, which is where Newton
+        // stops: the report needs them, not another balance.
+        let last = RefCell::new((DVector::zeros(0), [0.0; 6]));
         let r = newton::solve(
             what,
             DVector::from_vec(y0),
             self.numerics.tolerance,
             self.numerics.max_iterations,
-            |y| self.residual(y, &base, &free, true),
-            |y| self.residual(y, &base, &free, false).0,
+            |y| {
+                let (r, j, l) = self.evaluate(y, &base, &free, true);
+                *last.borrow_mut() = (y.clone(), l);
+                (r, j)
+            },
+            |y| {
+                let (r, _, l) = self.evaluate(y, &base, &free, false);
+                *last.borrow_mut() = (y.clone(), l);
+                r
+            },
             |i| {
                 if i < nx {
                     self.template.name(i)
@@ -335,9 +361,14 @@ impl Problem<'_> {
             },
         )?;
         let (st, s) = self.split(&r.x, &base, &free);
-        let cond = self.conditions(&s);
-        let b = balance(self.model, &st, &cond, self.numerics, false);
-        let (bal, _) = self.aircraft(&b.mean_loads, &s);
+        let loads = match last.into_inner() {
+            (y, l) if y == r.x => l,
+            _ => {
+                let cond = self.conditions(&s);
+                balance(self.model, &st, &cond, self.numerics, false).mean_loads
+            }
+        };
+        let (bal, _) = self.aircraft(&loads, &s);
         Ok(Solved {
             state: TrimState {
                 controls: Controls {
