@@ -27,6 +27,12 @@ impl Jet {
     /// (sin f, cos f) by the chain rule.
     pub fn sin_cos(self) -> (Jet, Jet) {
         let (s, c) = self.v.sin_cos();
+        self.sin_cos_from(s, c)
+    }
+
+    /// [`sin_cos`](Self::sin_cos) given s = sin f and c = cos f of the value
+    /// (known from elsewhere, e.g. by the angle-addition formulas).
+    pub fn sin_cos_from(self, s: f64, c: f64) -> (Jet, Jet) {
         let d2 = self.d * self.d;
         (
             Jet::new(s, c * self.d, c * self.dd - s * d2),

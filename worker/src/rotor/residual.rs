@@ -208,6 +208,7 @@ fn loads_from_sums(
     let (spsi, cpsi) = Jet::new(psi, 1.0, 0.0).sin_cos();
     let c = &cond.controls;
     let theta = Jet::constant(c.theta_0) + cpsi.scale(c.theta_1c) + spsi.scale(c.theta_1s);
+    let (st, ct) = theta.v.sin_cos();
     let (sp, cp) = (spsi.v, cpsi.v);
     let to_blade = |y: [f64; 3]| [cp * y[0] + sp * y[1], -sp * y[0] + cp * y[1], y[2]];
     let mut force = [0.0; 3];
@@ -215,9 +216,11 @@ fn loads_from_sums(
     for (i, p) in model.points().iter().enumerate() {
         let [v, w, dv, dw, ph, u] = sums.jets[i];
         let g = &sums.g[i * n..(i + 1) * n];
-        let (sa, ca) = dv.sin_cos();
-        let (sb, cb) = dw.sin_cos();
-        let (sc, cc) = (theta + ph).sin_cos();
+        let t = &sums.trig[i];
+        let (sa, ca) = dv.sin_cos_from(t[0], t[1]);
+        let (sb, cb) = dw.sin_cos_from(t[2], t[3]);
+        // θ + φ by the angle-addition formulas: the sums keep sin φ, cos φ.
+        let (sc, cc) = (theta + ph).sin_cos_from(st * t[5] + ct * t[4], ct * t[5] - st * t[4]);
         let e_eta_b: JVec3 = [
             -(ca * sb * sc) - sa * cc,
             -(sa * sb * sc) + ca * cc,

@@ -18,6 +18,9 @@ pub(super) struct ModalSums {
     pub(super) g: Vec<f64>,
     /// Per point ġ_k = Σ_l G_kl q̇_l (points × N).
     gd: Vec<f64>,
+    /// Per point sin and cos of the values of v', w' and φ, which a step in
+    /// q̇ or in the conditions leaves as they are.
+    pub(super) trig: Vec<[f64; 6]>,
 }
 
 impl ModalSums {
@@ -29,6 +32,7 @@ impl ModalSums {
             jets: Vec::with_capacity(points.len()),
             g: vec![0.0; points.len() * n],
             gd: vec![0.0; points.len() * n],
+            trig: Vec::new(),
         };
         for (i, p) in points.iter().enumerate() {
             let mut j = [Jet::default(); 6];
@@ -48,6 +52,7 @@ impl ModalSums {
             sums.jets.push(j);
         }
         sums.foreshortening(q, qd, qdd);
+        sums.trig = sums.jets.iter().map(trig).collect();
         sums
     }
 
@@ -102,6 +107,19 @@ impl ModalSums {
             }
         }
         s.foreshortening(q, qd, qdd);
+        if !rate {
+            for (t, j) in s.trig.iter_mut().zip(&s.jets) {
+                *t = trig(j);
+            }
+        }
         s
     }
+}
+
+/// sin, cos of the values of v', w', φ.
+fn trig(j: &[Jet; 6]) -> [f64; 6] {
+    let (sa, ca) = j[2].v.sin_cos();
+    let (sb, cb) = j[3].v.sin_cos();
+    let (sp, cp) = j[4].v.sin_cos();
+    [sa, ca, sb, cb, sp, cp]
 }
