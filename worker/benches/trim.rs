@@ -1,6 +1,8 @@
 //! One coupled trim (cold start) and one perturbation re-solve from the trimmed
 //! state, baseline soft in-plane FE blade at μ = 0.3, default numerics.
-//! Targets (issue 4): 50 ms and 15 ms on one core.
+//! Targets (issue 4): 50 ms and 15 ms on one core. Each also with the Newton
+//! Jacobians fully differenced (`LinearizeMethod::Differenced`), the reference
+//! the default hybrid linearization is measured against in the same run.
 
 use std::hint::black_box;
 
@@ -8,6 +10,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use rotor_worker::blade::{
     FrequencyTargets, ModesOptions, TuningOptions, baseline_blade, rotating_modes, tune_stiffness,
 };
+use rotor_worker::rotor::perturb::perturb_using;
+use rotor_worker::rotor::residual::LinearizeMethod;
+use rotor_worker::rotor::trim::trim_using;
 use rotor_worker::rotor::{
     AircraftParams, Numerics, PerturbInput, Perturbation, RotorModel, RotorParams, perturb, trim,
 };
@@ -53,6 +58,13 @@ fn bench(c: &mut Criterion) {
     };
     c.bench_function("perturbation re-solve (u)", |b| {
         b.iter(|| perturb(black_box(&m), &ac, &n, &input).expect("perturb"))
+    });
+    let reference = LinearizeMethod::Differenced;
+    c.bench_function("coupled trim (cold start), differenced Jacobian", |b| {
+        b.iter(|| trim_using(black_box(&m), &ac, &n, None, reference).expect("trim"))
+    });
+    c.bench_function("perturbation re-solve (u), differenced Jacobian", |b| {
+        b.iter(|| perturb_using(black_box(&m), &ac, &n, &input, reference).expect("perturb"))
     });
 }
 

@@ -6,7 +6,10 @@
 //! harmonic below `azimuth_points` and so avoids aliasing when it is large enough.
 //!
 //! The Jacobian of the balance is assembled from the per-azimuth linearization
-//! (K_j, C_j, M_j and the parameter derivatives), not by differencing the balance.
+//! (K_j, C_j, M_j and the parameter derivatives), not by differencing the balance;
+//! that linearization takes the elastic tangent and the mass matrix analytically
+//! and differences the rest ([`LinearizeMethod::Hybrid`]; [`balance_using`] can
+//! select the fully differenced reference).
 
 use std::f64::consts::PI;
 

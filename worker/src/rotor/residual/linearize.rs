@@ -70,12 +70,13 @@ impl Default for LinearizeOptions {
     }
 }
 
-/// How [`linearize_with`] takes the elastic part of the residual's derivatives.
+/// How [`linearize_with`] takes the derivatives.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum LinearizeMethod {
-    /// The q and q̇ columns of inertia and air loads ([`evaluate_loads_into`])
-    /// and the parameter columns by differences; the q̈ columns analytically (the
-    /// outputs are affine in q̈, [`mass`](self::mass)); the elastic forces, which
+    /// The q, q̇ and parameter columns of inertia and air loads
+    /// ([`evaluate_loads_into`](super::evaluate_loads_into)) by differences;
+    /// the q̈ columns analytically (the outputs are affine in q̈; `residual/mass.rs`);
+    /// the elastic forces, which
     /// depend on q and θ(ψ) only, by their analytic tangent ∂Q_el/∂q
     /// ([`elastic_tangent`]) and pitch derivative ∂Q_el/∂θ
     /// ([`elastic_pitch_derivative`]). What the Newton Jacobians use.
@@ -273,7 +274,7 @@ fn differenced_loads(
 
 /// ∂Q_el/∂θ (m0Ω²R³ per rad and unit modal coordinate, length N) at (q; θ): the
 /// pitch turns the principal axes, ∂κ_c/∂θ = κ_f and ∂κ_f/∂θ = −κ_c (curvatures
-/// of [`elastic`](super::elastic)), so differentiating its Q_el,k gives
+/// of [`elastic`](crate::rotor::elastic)), so differentiating its Q_el,k gives
 /// Σ w (EI_lag − EI_flap)(κ_f ∂κ_c/∂q_k + κ_c ∂κ_f/∂q_k); the springs and the
 /// torsion do not see θ. Zero on the undeformed blade.
 pub fn elastic_pitch_derivative(model: &RotorModel, q: &[f64], theta: f64) -> Vec<f64> {
