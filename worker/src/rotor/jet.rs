@@ -81,21 +81,25 @@ impl Mul for Jet {
 pub type JVec3 = [Jet; 3];
 
 /// Values of a jet vector.
+#[inline]
 pub fn value(x: &JVec3) -> [f64; 3] {
     [x[0].v, x[1].v, x[2].v]
 }
 
 /// First derivatives of a jet vector.
+#[inline]
 pub fn first(x: &JVec3) -> [f64; 3] {
     [x[0].d, x[1].d, x[2].d]
 }
 
 /// Second derivatives of a jet vector.
+#[inline]
 pub fn second(x: &JVec3) -> [f64; 3] {
     [x[0].dd, x[1].dd, x[2].dd]
 }
 
 /// Rotation about z by the angle whose (sin, cos) are the jets `s`, `c`.
+#[inline]
 pub fn rot_z(c: Jet, s: Jet, x: &JVec3) -> JVec3 {
     [c * x[0] - s * x[1], s * x[0] + c * x[1], x[2]]
 }
@@ -103,6 +107,7 @@ pub fn rot_z(c: Jet, s: Jet, x: &JVec3) -> JVec3 {
 /// A vector carried by a frame that rotates at the constant angular velocity ω
 /// (expressed in the frame, coinciding with the inertial axes at ψ₀): the
 /// inertial-frame jet of R(τ)·x(τ) with R = exp([ω×]τ), exact to second order.
+#[inline]
 pub fn carried(omega: &[f64; 3], x: &JVec3) -> JVec3 {
     let x0 = value(x);
     let x1 = first(x);
@@ -112,6 +117,7 @@ pub fn carried(omega: &[f64; 3], x: &JVec3) -> JVec3 {
     std::array::from_fn(|i| Jet::new(x[i].v, x[i].d + wx0[i], x[i].dd + 2.0 * wx1[i] + wwx0[i]))
 }
 
+#[inline]
 pub fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
     [
         a[1] * b[2] - a[2] * b[1],
@@ -120,6 +126,7 @@ pub fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
     ]
 }
 
+#[inline]
 pub fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
