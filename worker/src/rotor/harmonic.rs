@@ -231,35 +231,26 @@ pub fn balance_using(
             loads[i] += outputs[n + i] / np as f64;
         }
         let Some(jac) = jac else { continue };
-        // d(output row)/dx_{c',l} = J_q b + J_q̇ b' + J_q̈ b''.
+        // d(output row)/dx_{c',l} = J_q b + J_q̇ b' + J_q̈ b'' (whole blocks
+        // at a time, without per-entry index checks).
         let mut dout_dx = DMatrix::zeros(n + 6, nx);
+        let (jq, jqd, jqdd) = (jac.columns(0, n), jac.columns(n, n), jac.columns(2 * n, n));
         for (cp, &(b, db, ddb)) in bf.iter().enumerate() {
-            for l in 0..n {
-                for i in 0..n + 6 {
-                    dout_dx[(i, cp * n + l)] =
-                        jac[(i, l)] * b + jac[(i, n + l)] * db + jac[(i, 2 * n + l)] * ddb;
-                }
-            }
+            let mut block = dout_dx.columns_mut(cp * n, n);
+            block.zip_zip_apply(&jq, &jqd, |o, a, d| *o = a * b + d * db);
+            block.zip_apply(&jqdd, |o, a| *o += a * ddb);
         }
-        for c in 0..nc {
-            let wb = weight(c, np) * bf[c].0;
-            for k in 0..n {
-                for col in 0..nx {
-                    ex[(c * n + k, col)] += wb * dout_dx[(k, col)];
-                }
-                for col in 0..N_PARAMS {
-                    ep[(c * n + k, col)] += wb * jac[(k, 3 * n + col)];
-                }
-            }
+        let jp = jac.columns(3 * n, N_PARAMS);
+        for (c, &(b, _, _)) in bf.iter().enumerate() {
+            let wb = weight(c, np) * b;
+            ex.rows_mut(c * n, n)
+                .zip_apply(&dout_dx.rows(0, n), |o, a| *o += wb * a);
+            ep.rows_mut(c * n, n)
+                .zip_apply(&jp.rows(0, n), |o, a| *o += wb * a);
         }
-        for i in 0..6 {
-            for col in 0..nx {
-                lx[(i, col)] += dout_dx[(n + i, col)] / np as f64;
-            }
-            for col in 0..N_PARAMS {
-                lp[(i, col)] += jac[(n + i, 3 * n + col)] / np as f64;
-            }
-        }
+        let w = 1.0 / np as f64;
+        lx.zip_apply(&dout_dx.rows(n, 6), |o, a| *o += w * a);
+        lp.zip_apply(&jp.rows(n, 6), |o, a| *o += w * a);
     }
     Balance {
         residual: res,
