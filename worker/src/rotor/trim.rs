@@ -15,17 +15,19 @@
 //! The steady rotor loads are N_b times the revolution-mean of one blade's hub
 //! loads (the N_b/rev harmonics cancel in the sum over the blades).
 
+use std::cell::RefCell;
+
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use super::airframe::{self, BodyMotion, Loads};
 use super::error::RotorError;
-use super::harmonic::{PeriodicState, balance, balance_with};
+use super::harmonic::{PeriodicState, balance, balance_using};
 use super::jet::cross;
 use super::model::RotorModel;
 use super::newton;
 use super::params::{AircraftParams, Numerics};
-use super::residual::{Conditions, Controls, N_PARAMS};
+use super::residual::{Conditions, Controls, LinearizeMethod, N_PARAMS};
 
 /// The trim variables besides the blade harmonics.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -127,6 +129,8 @@ pub(super) struct Problem<'a> {
     pub(super) numerics: &'a Numerics,
     pub(super) perturbation: Perturbation,
     pub(super) template: PeriodicState,
+    /// How the per-azimuth linearizations of the Newton Jacobian are taken.
+    pub(super) method: LinearizeMethod,
 }
 
 impl Problem<'_> {
@@ -216,6 +220,7 @@ impl Problem<'_> {
         (st, s)
     }
 
+    #[cfg(test)]
     fn residual(
         &self,
         y: &DVector<f64>,
@@ -223,6 +228,18 @@ impl Problem<'_> {
         free: &Free,
         jac: bool,
     ) -> (DVector<f64>, DMatrix<f64>) {
+        let (r, j, _) = self.evaluate(y, base, free, jac);
+        (r, j)
+    }
+
+    /// [`residual`](Self::residual) and the mean per-blade hub loads it came from.
+    fn evaluate(
+        &self,
+        y: &DVector<f64>,
+        base: &[f64; 5],
+        free: &Free,
+        jac: bool,
+    ) -> (DVector<f64>, DMatrix<f64>, [f64; 6]) {
         let (st, s) = self.split(y, base, free);
         let cond = self.conditions(&s);
         // d(conditions)/d(scalars) by differences of the cheap kinematics.
@@ -243,7 +260,15 @@ impl Problem<'_> {
             }
         }
         let needed: [bool; N_PARAMS] = std::array::from_fn(|k| dp.row(k).iter().any(|d| *d != 0.0));
-        let b = balance_with(self.model, &st, &cond, self.numerics, jac, needed);
+        let b = balance_using(
+            self.model,
+            &st,
+            &cond,
+            self.numerics,
+            jac,
+            needed,
+            self.method,
+        );
         let (_, eq) = self.aircraft(&b.mean_loads, &s);
         let nx = st.coefficients.len();
         let rows: Vec<usize> = (0..5).filter(|&i| free_rows(free)[i]).collect();
@@ -255,7 +280,7 @@ impl Problem<'_> {
             r[nx + k] = eq[i];
         }
         if !jac {
-            return (r, DMatrix::zeros(0, 0));
+            return (r, DMatrix::zeros(0, 0), b.mean_loads);
         }
         // The direct dependence of the aircraft equations on the scalars.
         let mut deq = DMatrix::zeros(5, 5);
@@ -288,7 +313,7 @@ impl Problem<'_> {
                 j[(nx + k, nx + c)] = deq_ds[(row, i)];
             }
         }
-        (r, j)
+        (r, j, b.mean_loads)
     }
 
     pub(super) fn solve(
@@ -309,13 +334,24 @@ impl Problem<'_> {
             "inflow",
         ];
         let cols: Vec<usize> = (0..5).filter(|&i| free[i]).collect();
+        // The mean hub loads at the last point evaluated, which is where Newton
+        // stops: the report needs them, not another balance.
+        let last = RefCell::new((DVector::zeros(0), [0.0; 6]));
         let r = newton::solve(
             what,
             DVector::from_vec(y0),
             self.numerics.tolerance,
             self.numerics.max_iterations,
-            |y| self.residual(y, &base, &free, true),
-            |y| self.residual(y, &base, &free, false).0,
+            |y| {
+                let (r, j, l) = self.evaluate(y, &base, &free, true);
+                *last.borrow_mut() = (y.clone(), l);
+                (r, j)
+            },
+            |y| {
+                let (r, _, l) = self.evaluate(y, &base, &free, false);
+                *last.borrow_mut() = (y.clone(), l);
+                r
+            },
             |i| {
                 if i < nx {
                     self.template.name(i)
@@ -325,9 +361,14 @@ impl Problem<'_> {
             },
         )?;
         let (st, s) = self.split(&r.x, &base, &free);
-        let cond = self.conditions(&s);
-        let b = balance(self.model, &st, &cond, self.numerics, false);
-        let (bal, _) = self.aircraft(&b.mean_loads, &s);
+        let loads = match last.into_inner() {
+            (y, l) if y == r.x => l,
+            _ => {
+                let cond = self.conditions(&s);
+                balance(self.model, &st, &cond, self.numerics, false).mean_loads
+            }
+        };
+        let (bal, _) = self.aircraft(&loads, &s);
         Ok(Solved {
             state: TrimState {
                 controls: Controls {
@@ -400,6 +441,18 @@ pub fn trim(
     numerics: &Numerics,
     guess: Option<&TrimState>,
 ) -> Result<Solved, RotorError> {
+    trim_using(model, ac, numerics, guess, LinearizeMethod::default())
+}
+
+/// [`trim`] with the Newton Jacobians' per-azimuth linearizations taken by
+/// `method` (the converged state does not depend on it beyond the tolerance).
+pub fn trim_using(
+    model: &RotorModel,
+    ac: &AircraftParams,
+    numerics: &Numerics,
+    guess: Option<&TrimState>,
+    method: LinearizeMethod,
+) -> Result<Solved, RotorError> {
     validate(ac, numerics)?;
     let resized = |g: &TrimState, h| TrimState {
         response: g.response.resized(h),
@@ -414,20 +467,21 @@ pub fn trim(
                 azimuth_points: numerics.azimuth_points.min(4 * h).max(2 * h + 1),
                 ..*numerics
             };
-            let p = trim_problem(model, ac, &coarse);
+            let p = trim_problem(model, ac, &coarse, method);
             let g = initial_guess(model, ac, &coarse);
             let g = p.solve("trim start (response and inflow)", &g, INFLOW_ONLY)?;
             let g = p.solve("trim start (coarse)", &g.state, TRIM)?;
             resized(&g.state, numerics.harmonics)
         }
     };
-    trim_problem(model, ac, numerics).solve("trim", &start, TRIM)
+    trim_problem(model, ac, numerics, method).solve("trim", &start, TRIM)
 }
 
 fn trim_problem<'a>(
     model: &'a RotorModel,
     ac: &'a AircraftParams,
     numerics: &'a Numerics,
+    method: LinearizeMethod,
 ) -> Problem<'a> {
     Problem {
         model,
@@ -435,6 +489,7 @@ fn trim_problem<'a>(
         numerics,
         perturbation: Perturbation::default(),
         template: PeriodicState::zeros(model.n_modes(), numerics.harmonics),
+        method,
     }
 }
 
@@ -485,6 +540,7 @@ mod tests {
                 ..Perturbation::default()
             },
             template: start.response.clone(),
+            method: LinearizeMethod::default(),
         };
         let base = scalars(&start);
         for free in [TRIM, INFLOW_ONLY] {
