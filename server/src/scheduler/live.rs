@@ -438,13 +438,16 @@ mod tests {
         };
         // "b" is pinned to another build; "a" is free and takes this one.
         assert_eq!(live.take(&[], other("l1")).unwrap().job.id, 1);
-        assert_eq!(live.pin_of("a"), Some("other-build"));
+        assert_eq!(live.pin_of("a"), None, "a lease alone pins nothing");
+        live.mark_done(1);
+        live.pin("a".into(), "other-build".into());
+        live.pin("a".into(), "late-build".into());
+        assert_eq!(live.pin_of("a"), Some("other-build"), "the first pin stays");
+        live.make_ready(2, None);
         assert!(
             live.take(&[], hold("l2", 9)).is_none(),
             "a: other-build, b: old-build"
         );
-        live.mark_done(1);
-        live.make_ready(2, None);
         assert_eq!(live.take(&[], other("l3")).unwrap().job.id, 2);
     }
 
