@@ -49,3 +49,37 @@ impl Local {
         let _ = self.rt.block_on(self.server);
     }
 }
+
+/// Where `rotor show` and `rotor plot` read a study: a database file (through a
+/// coordinator started here for the purpose) or a running coordinator.
+#[derive(clap::Args)]
+pub struct Source {
+    /// The SQLite file of `rotor run` or `rotor-server` (stopped).
+    #[arg(required_unless_present = "server", conflicts_with = "server")]
+    pub db: Option<std::path::PathBuf>,
+    /// A running coordinator's URL instead of a database file.
+    #[arg(long)]
+    pub server: Option<String>,
+    /// With --server: bearer token, when reads need one (else env ROTOR_TOKEN).
+    #[arg(long)]
+    pub token: Option<String>,
+}
+
+impl Source {
+    /// Runs `f` with a client of the source and its name (the file or the URL).
+    pub fn read<T>(
+        &self,
+        f: impl FnOnce(&rotor_api::client::Client, &str) -> anyhow::Result<T>,
+    ) -> anyhow::Result<T> {
+        let Some(db) = &self.db else {
+            let client = crate::remote::endpoint(self.server.clone(), self.token.clone())?;
+            return f(&client, self.server.as_deref().unwrap_or_default());
+        };
+        anyhow::ensure!(db.is_file(), "no database at {}", db.display());
+        let local = Local::start(db, 30_000)?;
+        let client = rotor_api::client::Client::new(&local.url, Some(local.token.clone()));
+        let result = f(&client, &db.display().to_string());
+        local.stop();
+        result
+    }
+}

@@ -10,20 +10,12 @@ use rotor_api::StudySpec;
 use rotor_api::client::{Client, DesignRecord, StudyStatus};
 use std::path::{Path, PathBuf};
 
-use crate::local::Local;
-use crate::remote::endpoint;
+use crate::local::Source;
 
 #[derive(clap::Args)]
 pub struct PlotArgs {
-    /// The SQLite file of `rotor run` or `rotor-server` (stopped).
-    #[arg(required_unless_present = "server", conflicts_with = "server")]
-    db: Option<PathBuf>,
-    /// A running coordinator's URL instead of a database file.
-    #[arg(long)]
-    server: Option<String>,
-    /// With --server: bearer token, when reads need one (else env ROTOR_TOKEN).
-    #[arg(long)]
-    token: Option<String>,
+    #[command(flatten)]
+    source: Source,
     /// The study to plot (default: the newest).
     #[arg(long)]
     study: Option<String>,
@@ -33,23 +25,15 @@ pub struct PlotArgs {
 }
 
 pub fn plot(a: PlotArgs) -> anyhow::Result<()> {
-    let out = a.out.clone().unwrap_or_else(|| match &a.db {
+    let out = a.out.clone().unwrap_or_else(|| match &a.source.db {
         Some(db) => PathBuf::from(format!(
             "{}-plots",
             db.file_stem().and_then(|s| s.to_str()).unwrap_or("study")
         )),
         None => PathBuf::from("plots"),
     });
-    let Some(db) = &a.db else {
-        let client = endpoint(a.server.clone(), a.token.clone())?;
-        return plot_study(&client, a.study.as_deref(), &out);
-    };
-    anyhow::ensure!(db.is_file(), "no database at {}", db.display());
-    let local = Local::start(db, 30_000)?;
-    let client = Client::new(&local.url, Some(local.token.clone()));
-    let result = plot_study(&client, a.study.as_deref(), &out);
-    local.stop();
-    result
+    a.source
+        .read(|client, _| plot_study(client, a.study.as_deref(), &out))
 }
 
 /// One design's numbers for the figures.

@@ -6,23 +6,14 @@
 use anyhow::Context;
 use rotor_api::StudySpec;
 use rotor_api::client::{Client, DesignRecord, StudyStatus};
-use std::path::PathBuf;
 
-use crate::local::Local;
-use crate::remote::endpoint;
+use crate::local::Source;
 use crate::table::print_table;
 
 #[derive(clap::Args)]
 pub struct ShowArgs {
-    /// The SQLite file of `rotor run` or `rotor-server` (stopped).
-    #[arg(required_unless_present = "server", conflicts_with = "server")]
-    db: Option<PathBuf>,
-    /// A running coordinator's URL instead of a database file.
-    #[arg(long)]
-    server: Option<String>,
-    /// With --server: bearer token, when reads need one (else env ROTOR_TOKEN).
-    #[arg(long)]
-    token: Option<String>,
+    #[command(flatten)]
+    source: Source,
     /// The study to show (default: the newest).
     #[arg(long)]
     study: Option<String>,
@@ -35,19 +26,7 @@ pub struct ShowArgs {
 }
 
 pub fn show(a: ShowArgs) -> anyhow::Result<()> {
-    let Some(db) = &a.db else {
-        let client = endpoint(a.server.clone(), a.token.clone())?;
-        return print(&a, &client, a.server.as_deref().unwrap_or_default());
-    };
-    anyhow::ensure!(db.is_file(), "no database at {}", db.display());
-    let local = Local::start(db, 30_000)?;
-    let result = print(
-        &a,
-        &Client::new(&local.url, Some(local.token.clone())),
-        &db.display().to_string(),
-    );
-    local.stop();
-    result
+    a.source.read(|client, source| print(&a, client, source))
 }
 
 fn print(a: &ShowArgs, client: &Client, source: &str) -> anyhow::Result<()> {
