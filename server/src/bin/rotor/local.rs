@@ -72,8 +72,8 @@ impl Source {
         f: impl FnOnce(&rotor_api::client::Client, &str) -> anyhow::Result<T>,
     ) -> anyhow::Result<T> {
         let Some(db) = &self.db else {
-            let client = crate::remote::endpoint(self.server.clone(), self.token.clone())?;
-            return f(&client, self.server.as_deref().unwrap_or_default());
+            let (client, url) = crate::remote::endpoint(self.server.clone(), self.token.clone())?;
+            return f(&client, &url);
         };
         anyhow::ensure!(db.is_file(), "no database at {}", db.display());
         let local = Local::start(db, 30_000)?;

@@ -37,8 +37,8 @@ pub struct CheckArgs {
     json: bool,
 }
 
-/// The coordinator's URL and token from the flags or the environment.
-pub fn endpoint(server: Option<String>, token: Option<String>) -> anyhow::Result<Client> {
+/// A client of the coordinator named by the flags or the environment, and its URL.
+pub fn endpoint(server: Option<String>, token: Option<String>) -> anyhow::Result<(Client, String)> {
     let server = server
         .or_else(|| std::env::var("ROTOR_SERVER").ok())
         .filter(|s| !s.is_empty())
@@ -46,10 +46,11 @@ pub fn endpoint(server: Option<String>, token: Option<String>) -> anyhow::Result
     let token = token
         .or_else(|| std::env::var("ROTOR_TOKEN").ok())
         .filter(|t| !t.is_empty());
-    Ok(Client::new(&server, token))
+    Ok((Client::new(&server, token), server))
 }
 
-/// The study file parsed and validated; `Err(2)`-style exit is the caller's.
+/// The study file parsed and validated: `Ok(Err(message))` for an invalid file
+/// (the caller exits 2), `Err` when it cannot be read.
 pub fn read_spec(path: &Path) -> anyhow::Result<Result<StudySpec, String>> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
@@ -64,14 +65,10 @@ pub fn submit(a: SubmitArgs) -> anyhow::Result<i32> {
             return Ok(2);
         }
     };
-    let server = a.server.clone();
-    let client = endpoint(a.server, a.token)?;
+    let (client, url) = endpoint(a.server, a.token)?;
     let created = client
         .create_study(&spec)
         .map_err(|e| anyhow::anyhow!("submitting the study: {e}"))?;
-    let url = server
-        .or_else(|| std::env::var("ROTOR_SERVER").ok())
-        .unwrap_or_default();
     eprintln!("study {} submitted to {url}", created.id);
     if !a.wait {
         println!("{}", created.id);
