@@ -4,6 +4,7 @@
 #[cfg(feature = "client")]
 pub mod client;
 pub mod design;
+pub mod diagnostics;
 pub mod error;
 pub mod jobs;
 pub mod recipe;

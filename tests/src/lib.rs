@@ -2,6 +2,7 @@
 //! worker processes, write study files for the analytic external analysis.
 
 pub mod findings;
+pub mod golden;
 
 use rotor_api::StudySpec;
 use rotor_api::client::{Client, DesignRecord, StudyStatus};

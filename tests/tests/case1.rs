@@ -2,7 +2,9 @@
 //! studies/case1-soft-inplane.toml` with 1 and with 2 workers gives the same designs
 //! and evaluations bit for bit, and its best feasible design has a stable phugoid,
 //! better than the baseline's (README "The paper's three cases"); `rotor plot`
-//! draws its histories.
+//! draws its histories; the 1-worker design path equals the stored golden path
+//! (`tests/golden/case1-path.json`, within 1e-9 relative; `UPDATE_GOLDEN=1`
+//! rewrites it).
 
 use rotor_api::client::DesignRecord;
 use rotor_e2e::binaries;
@@ -77,6 +79,19 @@ fn case1_runs_end_to_end_and_does_not_depend_on_worker_count() {
     let (s2, d2) = rotor_run(2);
     assert_eq!(s1["state"], "finished", "{s1}");
     assert_eq!(d1, d2, "1 and 2 workers differ");
+    // The whole path, design by design: phases, states, variables, objective and
+    // constraints. The run is bit for bit repeatable on one build; 1e-9 relative
+    // leaves room for another libm, not for a change of the physics or the
+    // optimizer: the Lock number 5.04 → 5.040005 (1e-6 relative) moves the
+    // baseline's ζ_P by 6.6e-7 relative and the later designs by up to 2.
+    rotor_e2e::golden::check(
+        "case1-path",
+        &serde_json::to_value(&d1).unwrap(),
+        rotor_e2e::golden::Tolerance {
+            rel: 1e-9,
+            abs: 1e-12,
+        },
+    );
     assert!(
         d1.iter().all(|d| d.state != "failed"),
         "a design failed: {d1:?}"
