@@ -26,7 +26,7 @@ struct Cli {
 /// Service mode: lease jobs from a coordinator.
 #[derive(Args)]
 struct ServiceArgs {
-    /// Coordinator base URL, e.g. http://127.0.0.1:8080 (or env ROTOR_SERVER).
+    /// Coordinator base URL, e.g. http://127.0.0.1:8750 (or env ROTOR_SERVER).
     #[arg(long, env = "ROTOR_SERVER")]
     server: Option<String>,
     /// Bearer token (else env ROTOR_TOKEN).
@@ -49,6 +49,10 @@ struct ServiceArgs {
     /// compute the same numbers.
     #[arg(long)]
     analysis_id: Option<String>,
+    /// Exit once no job has been offered for this many seconds while every slot is
+    /// free (for batch allocations, e.g. a Slurm job; default: run until SIGTERM).
+    #[arg(long, value_name = "N")]
+    idle_exit_s: Option<f64>,
 }
 
 /// Single analyses on a study file.
@@ -85,6 +89,11 @@ fn serve(a: ServiceArgs) -> anyhow::Result<()> {
         Some(p) => WorkerConfig::from_file(p)?,
         None => WorkerConfig::default(),
     };
+    let idle_exit = match a.idle_exit_s {
+        Some(s) if s.is_finite() && s >= 0.0 => Some(Duration::from_secs_f64(s)),
+        Some(s) => anyhow::bail!("--idle-exit-s: {s} is not a number of seconds ≥ 0"),
+        None => None,
+    };
     let host = std::env::var("HOSTNAME").unwrap_or_else(|_| "worker".into());
     let stop = Arc::new(AtomicBool::new(false));
     for sig in [signal_hook::consts::SIGTERM, signal_hook::consts::SIGINT] {
@@ -103,6 +112,7 @@ fn serve(a: ServiceArgs) -> anyhow::Result<()> {
             analysis_id: a
                 .analysis_id
                 .unwrap_or_else(|| rotor_worker::ANALYSIS_ID.to_string()),
+            idle_exit,
         },
         stop,
     )

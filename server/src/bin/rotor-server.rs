@@ -2,16 +2,27 @@
 //!
 //! `rotor-server [--config server.toml] [--db PATH] [--bind ADDR] [--token T]`; prints
 //! `listening on http://ADDR` on stdout once it accepts connections.
+//!
+//! `rotor-server backup --db PATH --to FILE`: a consistent copy of the database,
+//! taken while the coordinator runs (`store/backup.rs`). To restore, stop the
+//! coordinator, put the copy in the database's place (removing any `-wal` and
+//! `-shm` files beside the old one) and start it: every study resumes.
 
-use clap::Parser;
+use clap::{Parser, Subcommand};
 use rotor_server::startup::{self, Coordinator, ServerConfig};
 use std::io::Write;
 use std::net::SocketAddr;
 use std::path::PathBuf;
 
 #[derive(Parser)]
-#[command(version, about = "The rotor design-study coordinator")]
+#[command(
+    version,
+    about = "The rotor design-study coordinator",
+    args_conflicts_with_subcommands = true
+)]
 struct Args {
+    #[command(subcommand)]
+    command: Option<Command>,
     /// TOML configuration file (flags override it).
     #[arg(long)]
     config: Option<PathBuf>,
@@ -41,10 +52,32 @@ struct Args {
     max_result_bytes: Option<usize>,
 }
 
+#[derive(Subcommand)]
+enum Command {
+    /// Copy the database consistently while the coordinator runs (VACUUM INTO).
+    Backup {
+        /// The coordinator's SQLite file.
+        #[arg(long)]
+        db: PathBuf,
+        /// The copy (must not exist).
+        #[arg(long)]
+        to: PathBuf,
+    },
+}
+
 #[tokio::main]
 async fn main() -> anyhow::Result<()> {
     startup::init_tracing();
     let a = Args::parse();
+    if let Some(Command::Backup { db, to }) = &a.command {
+        let studies = rotor_server::store::backup::backup(db, to).await?;
+        println!(
+            "backup of {} written to {} ({studies} studies)",
+            db.display(),
+            to.display()
+        );
+        return Ok(());
+    }
     let mut cfg = match &a.config {
         Some(p) => ServerConfig::from_file(p)?,
         None => ServerConfig::default(),

@@ -1,6 +1,7 @@
 //! Every SQL statement of the coordinator, and nothing else. Each statement binds its
 //! parameters; writers run inside `BEGIN IMMEDIATE` transactions (see [`Store::write`]).
 
+pub mod backup;
 pub mod designs;
 pub mod jobs;
 pub mod metrics;

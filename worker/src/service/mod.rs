@@ -38,6 +38,10 @@ pub struct ServiceOptions {
     /// The analysis build it presents to the coordinator (default
     /// [`crate::ANALYSIS_ID`]).
     pub analysis_id: String,
+    /// Stop once every slot has been free and the coordinator has had no job for
+    /// this long (`--idle-exit-s`), so that a batch allocation is not held idle.
+    /// A coordinator that cannot be reached does not count as an empty queue.
+    pub idle_exit: Option<Duration>,
 }
 
 /// Runs the service until `stop` is set, then returns once every thread has
@@ -202,6 +206,9 @@ fn lease_loop(
         analysis: Some(opts.analysis_id.clone()),
     };
     let mut backoff = Backoff::new();
+    let slots = opts.concurrency.max(1);
+    // Since when every slot has been free and the queue empty (None: busy).
+    let mut idle_since: Option<Instant> = None;
     while !stop.load(Ordering::Relaxed) {
         let n = {
             let mut n = free.count();
@@ -221,6 +228,20 @@ fn lease_loop(
         match client.lease_batch(&req, max_jobs, opts.lease_wait) {
             Ok(leases) => {
                 backoff.reset();
+                if leases.is_empty() && n == slots {
+                    let since = *idle_since.get_or_insert_with(Instant::now);
+                    if let Some(limit) = opts.idle_exit
+                        && since.elapsed() >= limit
+                    {
+                        tracing::info!(
+                            idle_s = since.elapsed().as_secs_f64(),
+                            "no job for the idle limit (--idle-exit-s); stopping"
+                        );
+                        break;
+                    }
+                } else {
+                    idle_since = None;
+                }
                 // Only this thread takes slots, and runners only give them back: at
                 // least `n` are still free.
                 *free.count() -= leases.len();
