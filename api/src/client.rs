@@ -152,7 +152,7 @@ pub struct Client {
 }
 
 impl Client {
-    /// A client of the coordinator at `base` (e.g. `http://127.0.0.1:8080`).
+    /// A client of the coordinator at `base` (e.g. `http://127.0.0.1:8750`).
     pub fn new(base: &str, token: Option<String>) -> Self {
         let agent: ureq::Agent = ureq::Agent::config_builder()
             .http_status_as_error(false)

@@ -241,3 +241,48 @@ mod tests {
         assert!(e.contains("lease_ttl"), "{e}");
     }
 }
+
+/// Raises this process's open-file soft limit to its hard limit and returns the
+/// new soft limit: every connection holds a descriptor, and the usual soft limit
+/// (1024, systemd's default) is reached by a few hundred idle clients and workers.
+/// The systemd unit sets the hard limit (`LimitNOFILE`).
+pub fn raise_open_file_limit() -> std::io::Result<u64> {
+    let mut lim = libc::rlimit {
+        rlim_cur: 0,
+        rlim_max: 0,
+    };
+    // SAFETY: getrlimit/setrlimit with a valid resource and a pointer to a live,
+    // initialized rlimit.
+    unsafe {
+        if libc::getrlimit(libc::RLIMIT_NOFILE, &mut lim) != 0 {
+            return Err(std::io::Error::last_os_error());
+        }
+        if lim.rlim_cur < lim.rlim_max {
+            let raised = libc::rlimit {
+                rlim_cur: lim.rlim_max,
+                rlim_max: lim.rlim_max,
+            };
+            if libc::setrlimit(libc::RLIMIT_NOFILE, &raised) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            lim = raised;
+        }
+    }
+    Ok(lim.rlim_cur)
+}
+
+#[cfg(test)]
+mod limit_tests {
+    #[test]
+    fn the_soft_limit_becomes_the_hard_limit() {
+        let n = super::raise_open_file_limit().unwrap();
+        let mut lim = libc::rlimit {
+            rlim_cur: 0,
+            rlim_max: 0,
+        };
+        // SAFETY: as above.
+        assert_eq!(unsafe { libc::getrlimit(libc::RLIMIT_NOFILE, &mut lim) }, 0);
+        assert_eq!(lim.rlim_cur, lim.rlim_max);
+        assert_eq!(n, lim.rlim_cur);
+    }
+}

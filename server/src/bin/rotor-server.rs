@@ -104,6 +104,10 @@ async fn main() -> anyhow::Result<()> {
     if let Some(v) = a.max_result_bytes {
         cfg.max_result_bytes = v;
     }
+    match startup::raise_open_file_limit() {
+        Ok(n) => tracing::debug!(open_files = n, "open-file limit"),
+        Err(e) => tracing::warn!(error = %e, "could not raise the open-file limit"),
+    }
     let c = Coordinator::start(&cfg).await?;
     println!("listening on http://{}", c.addr);
     std::io::stdout().flush()?;
