@@ -4,6 +4,7 @@
 pub mod optimize;
 pub mod routes;
 pub mod scheduler;
+pub mod serve;
 pub mod startup;
 pub mod store;
 pub mod study_problem;

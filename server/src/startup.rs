@@ -33,6 +33,15 @@ pub struct ServerConfig {
     pub max_attempts: u32,
     /// Longest long-poll wait of a lease request (ms).
     pub max_lease_wait_ms: u64,
+    /// Most connections open at once (default: the open-file limit less 64, at
+    /// most 16,384); beyond it the longest-idle connection is closed, or, if all
+    /// are serving requests, the new one gets 503 (`serve.rs`).
+    pub max_connections: Option<usize>,
+    /// Longest wait for a request head, from a connection's opening or the end of
+    /// its previous response: the header and keep-alive idle timeout (ms).
+    pub header_timeout_ms: u64,
+    /// Longest wait for a request body (ms).
+    pub body_timeout_ms: u64,
 }
 
 impl Default for ServerConfig {
@@ -47,11 +56,34 @@ impl Default for ServerConfig {
             lease_ttl_ms: 30_000,
             max_attempts: 3,
             max_lease_wait_ms: 5_000,
+            max_connections: None,
+            header_timeout_ms: 20_000,
+            body_timeout_ms: 30_000,
         }
     }
 }
 
 impl ServerConfig {
+    /// The connection limits of `serve.rs`, the default connection limit from
+    /// this process's open-file limit.
+    pub fn connection_limits(&self) -> crate::serve::ConnectionLimits {
+        let max_connections = self.max_connections.unwrap_or_else(|| {
+            let mut lim = libc::rlimit {
+                rlim_cur: 1024,
+                rlim_max: 1024,
+            };
+            // SAFETY: getrlimit with a valid resource and a live rlimit.
+            unsafe { libc::getrlimit(libc::RLIMIT_NOFILE, &mut lim) };
+            (lim.rlim_cur.saturating_sub(64) as usize).clamp(16, 16_384)
+        });
+        crate::serve::ConnectionLimits {
+            max_connections,
+            header_timeout: Duration::from_millis(self.header_timeout_ms.max(1)),
+            body_timeout: Duration::from_millis(self.body_timeout_ms.max(1)),
+            drain_timeout: Duration::from_secs(10),
+        }
+    }
+
     /// Reads a TOML configuration file.
     pub fn from_file(path: &std::path::Path) -> anyhow::Result<Self> {
         let text = std::fs::read_to_string(path)
@@ -74,6 +106,7 @@ pub struct Coordinator {
     pub sched: Arc<Scheduler>,
     listener: tokio::net::TcpListener,
     router: axum::Router,
+    limits: crate::serve::ConnectionLimits,
     /// Held for the coordinator's life: see [`lock_database`].
     _lock: std::fs::File,
 }
@@ -152,12 +185,14 @@ impl Coordinator {
         let router = routes::router(app, cfg.max_body_bytes);
         let listener = tokio::net::TcpListener::bind(cfg.bind).await?;
         let addr = listener.local_addr()?;
-        tracing::info!(%addr, db = %cfg.db.display(), "coordinator listening");
+        let limits = cfg.connection_limits();
+        tracing::info!(%addr, db = %cfg.db.display(), max_connections = limits.max_connections, "coordinator listening");
         Ok(Self {
             addr,
             sched,
             listener,
             router,
+            limits,
             _lock: lock,
         })
     }
@@ -167,17 +202,10 @@ impl Coordinator {
         self,
         shutdown: impl std::future::Future<Output = ()> + Send + 'static,
     ) -> anyhow::Result<()> {
-        use axum::serve::ListenerExt;
-        // Answers are written whole; Nagle's algorithm would only hold back the tail
-        // of a large one (a batch of leases) until the worker acknowledges the rest.
-        let listener = self.listener.tap_io(|tcp| {
-            if let Err(e) = tcp.set_nodelay(true) {
-                tracing::debug!(error = %e, "TCP_NODELAY not set");
-            }
-        });
-        axum::serve(listener, self.router)
-            .with_graceful_shutdown(shutdown)
-            .await?;
+        // Answers are written whole (TCP_NODELAY is set on every connection: Nagle's
+        // algorithm would only hold back the tail of a large one, a batch of
+        // leases, until the worker acknowledges the rest).
+        crate::serve::serve(self.listener, self.router, self.limits, shutdown).await;
         if let Err(e) = self.sched.flush_counters().await {
             tracing::warn!(error = %e, "final counter flush failed");
         }

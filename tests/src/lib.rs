@@ -186,7 +186,30 @@ impl Server {
     /// Starts `rotor-server` on a free port with `db`; extra flags in `args`. Its log
     /// level is `ROTOR_SERVER_LOG` (default `warn`), its log on this process's stderr.
     pub fn start(db: &Path, token: &str, args: &[&str]) -> Server {
+        Self::start_limited(db, token, args, None)
+    }
+
+    /// The same with its open-file limit (soft and hard) set to `nofile`, as
+    /// `ulimit -n` would.
+    pub fn start_limited(db: &Path, token: &str, args: &[&str], nofile: Option<u64>) -> Server {
         let mut cmd = Command::new(&binaries().server);
+        if let Some(n) = nofile {
+            use std::os::unix::process::CommandExt as _;
+            // SAFETY: setrlimit is async-signal-safe; the closure touches no
+            // memory shared with the parent.
+            unsafe {
+                cmd.pre_exec(move || {
+                    let lim = libc::rlimit {
+                        rlim_cur: n,
+                        rlim_max: n,
+                    };
+                    if libc::setrlimit(libc::RLIMIT_NOFILE, &lim) != 0 {
+                        return Err(std::io::Error::last_os_error());
+                    }
+                    Ok(())
+                });
+            }
+        }
         cmd.arg("--db").arg(db).args(["--token", token]);
         if !args.contains(&"--bind") {
             cmd.args(["--bind", "127.0.0.1:0"]);
@@ -224,6 +247,23 @@ impl Drop for Server {
     fn drop(&mut self) {
         self.kill();
     }
+}
+
+/// Raises this process's open-file soft limit to its hard limit (a test that
+/// holds thousands of sockets); returns the new soft limit.
+pub fn raise_open_file_limit() -> u64 {
+    let mut lim = libc::rlimit {
+        rlim_cur: 0,
+        rlim_max: 0,
+    };
+    // SAFETY: getrlimit/setrlimit with a valid resource and a live rlimit.
+    unsafe {
+        libc::getrlimit(libc::RLIMIT_NOFILE, &mut lim);
+        lim.rlim_cur = lim.rlim_max;
+        libc::setrlimit(libc::RLIMIT_NOFILE, &lim);
+        libc::getrlimit(libc::RLIMIT_NOFILE, &mut lim);
+    }
+    lim.rlim_cur
 }
 
 /// A worker process.

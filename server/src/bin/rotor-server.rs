@@ -50,6 +50,15 @@ struct Args {
     /// Largest job result (bytes).
     #[arg(long)]
     max_result_bytes: Option<usize>,
+    /// Most connections open at once (default: the open-file limit less 64).
+    #[arg(long)]
+    max_connections: Option<usize>,
+    /// Header and keep-alive idle timeout (ms).
+    #[arg(long)]
+    header_timeout_ms: Option<u64>,
+    /// Request body timeout (ms).
+    #[arg(long)]
+    body_timeout_ms: Option<u64>,
 }
 
 #[derive(Subcommand)]
@@ -103,6 +112,15 @@ async fn main() -> anyhow::Result<()> {
     }
     if let Some(v) = a.max_result_bytes {
         cfg.max_result_bytes = v;
+    }
+    if a.max_connections.is_some() {
+        cfg.max_connections = a.max_connections;
+    }
+    if let Some(v) = a.header_timeout_ms {
+        cfg.header_timeout_ms = v;
+    }
+    if let Some(v) = a.body_timeout_ms {
+        cfg.body_timeout_ms = v;
     }
     match startup::raise_open_file_limit() {
         Ok(n) => tracing::debug!(open_files = n, "open-file limit"),
