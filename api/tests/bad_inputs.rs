@@ -463,3 +463,27 @@ fn a_destabilizing_pitch_rate_moment_is_rejected() {
         &["0.5 is outside the allowed range -2 to 0"],
     );
 }
+
+#[test]
+fn control_characters_in_the_name_or_description_are_refused() {
+    for (name, shown) in [
+        ("a\u{0}b", "\\0"),
+        ("x\u{1b}[31m", "\\u{1b}"),
+        ("two\nlines", "\\n"),
+    ] {
+        let mut v = case1_json();
+        v["name"] = serde_json::json!(name);
+        let e = json_err(&v);
+        expect(&e, "name", &["control character", shown]);
+    }
+    let mut v = case1_json();
+    v["description"] = serde_json::json!("ok\nwith\ttabs");
+    assert!(
+        serde_json::from_value::<rotor_api::StudySpec>(v.clone())
+            .unwrap()
+            .validate()
+            .is_ok()
+    );
+    v["description"] = serde_json::json!("bell\u{7}");
+    expect(&json_err(&v), "description", &["control character"]);
+}

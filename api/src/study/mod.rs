@@ -140,6 +140,25 @@ impl StudySpec {
                 format!("{n} characters; give a study name of 1 to 200 characters"),
             ));
         }
+        // Names and descriptions go to terminals, logs, CSV and HTML: no control
+        // characters (NUL, escape sequences, line breaks in a name).
+        if let Some(c) = self.name.chars().find(|c| c.is_control()) {
+            return Err(SpecError::at(
+                "name",
+                format!("contains the control character {c:?}; use printable characters only"),
+            ));
+        }
+        if let Some(c) = self.description.as_deref().and_then(|d| {
+            d.chars()
+                .find(|c| c.is_control() && !matches!(c, '\n' | '\t'))
+        }) {
+            return Err(SpecError::at(
+                "description",
+                format!(
+                    "contains the control character {c:?}; only line breaks and tabs are allowed"
+                ),
+            ));
+        }
         self.rotor.check("rotor")?;
         self.aircraft.check("aircraft")?;
         self.flight.check("flight")?;
