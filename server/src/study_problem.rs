@@ -130,6 +130,32 @@ pub enum EvaluationError {
     Name { got: String, expected: String },
     #[error("the analysis returned a non-finite {0}")]
     NonFinite(String),
+    #[error(
+        "the analysis returned {what} = {value:e}, beyond the bound ±{MAX_MAGNITUDE:e} on any reported value"
+    )]
+    TooLarge { what: String, value: f64 },
+}
+
+/// The largest magnitude an analysis may report for the objective, a constraint
+/// or the restoration objective. A larger value is taken for a failed analysis
+/// (the design fails with the reason; the study goes on): no physical ζ_P, g or
+/// n̈ comes near it, and the optimizer squares and sums these values (least
+/// squares, the subproblem's scaling), which must stay far from overflow
+/// (1e15² · 1e3 terms is 1e33, against f64's 1.8e308).
+pub const MAX_MAGNITUDE: f64 = 1e15;
+
+/// The value, if finite and within [`MAX_MAGNITUDE`].
+fn bounded(what: impl Into<String>, value: f64) -> Result<f64, EvaluationError> {
+    if !value.is_finite() {
+        Err(EvaluationError::NonFinite(what.into()))
+    } else if value.abs() > MAX_MAGNITUDE {
+        Err(EvaluationError::TooLarge {
+            what: what.into(),
+            value,
+        })
+    } else {
+        Ok(value)
+    }
 }
 
 /// A checked evaluation: every constraint value (behaviour then linear), feasibility.
@@ -163,12 +189,11 @@ pub fn check_evaluation(
                 expected: n.clone(),
             });
         }
-        if !c.value.is_finite() {
-            return Err(EvaluationError::NonFinite(format!("constraint {n}")));
-        }
+        bounded(format!("constraint {n}"), c.value)?;
     }
-    if !evaluation.objective.is_finite() {
-        return Err(EvaluationError::NonFinite("objective".into()));
+    bounded("objective", evaluation.objective)?;
+    if let Some(r) = evaluation.restoration_objective {
+        bounded("restoration objective", r)?;
     }
     let mut constraints: Vec<f64> = evaluation.constraints.iter().map(|c| c.value).collect();
     constraints.extend(linear_values(spec, variables));
@@ -338,6 +363,34 @@ mod tests {
             check_evaluation(&spec, &vars, &renamed),
             Err(EvaluationError::Name { .. })
         ));
+    }
+
+    #[test]
+    fn extreme_values_fail_the_design() {
+        let spec = case1();
+        let vars = vec![1.0, 0.0, 0.0];
+        for bad in [-1e308, 1e300, 1e100, -1e16] {
+            let mut o = output(&spec, 0.0, 0.0);
+            o["objective"] = json!(bad);
+            let e = check_evaluation(&spec, &vars, &o).unwrap_err();
+            assert!(
+                matches!(&e, EvaluationError::TooLarge { what, .. } if what == "objective"),
+                "{e}"
+            );
+            let e = check_evaluation(&spec, &vars, &output(&spec, bad, 0.0)).unwrap_err();
+            assert!(
+                matches!(&e, EvaluationError::TooLarge { what, .. } if what.starts_with("constraint")),
+                "{e}"
+            );
+            let mut r = output(&spec, 0.0, 0.0);
+            r["restoration_objective"] = json!(bad);
+            let e = check_evaluation(&spec, &vars, &r).unwrap_err();
+            assert!(e.to_string().contains("restoration objective"), "{e}");
+        }
+        // At the bound, accepted.
+        let mut o = output(&spec, -MAX_MAGNITUDE, MAX_MAGNITUDE);
+        o["objective"] = json!(MAX_MAGNITUDE);
+        assert!(check_evaluation(&spec, &vars, &o).is_ok());
     }
 
     #[test]

@@ -80,3 +80,38 @@ fn one_and_three_workers_give_identical_designs() {
     assert!(d1.len() >= 5, "{} designs", d1.len());
     assert_eq!(fingerprint(&d1), fingerprint(&d3));
 }
+
+/// One design answered with an extreme but finite value (−1e308, as a broken
+/// analysis might): that design fails with the reason, the study goes on to its
+/// end and still reaches the analytic optimum's neighbourhood.
+#[test]
+fn an_extreme_value_fails_its_design_not_the_study() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("analytic.toml");
+    std::fs::write(&study, analytic_study(14).to_toml_string().unwrap()).unwrap();
+    let cfg = write_worker_config(dir.path(), &["--extreme-at", "5", "-1e308"]);
+    let out = Command::new(&binaries().rotor)
+        .arg("run")
+        .arg(&study)
+        .args(["--workers", "2", "--quiet", "--json"])
+        .arg("--db")
+        .arg(dir.path().join("x.db"))
+        .arg("--worker-config")
+        .arg(&cfg)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}: {stdout}", out.status);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["study"]["state"], "finished", "{}", v["study"]);
+    let designs: Vec<DesignRecord> = serde_json::from_value(v["designs"].clone()).unwrap();
+    let d5 = &designs[5];
+    assert_eq!(d5.state, "failed", "{d5:?}");
+    let why = d5.failure.as_deref().unwrap_or_default();
+    assert!(why.contains("beyond the bound"), "{why}");
+    assert!(
+        designs.iter().filter(|d| d.state == "evaluated").count() >= 10,
+        "{designs:?}"
+    );
+    assert!(v["study"]["best_feasible"]["objective"].is_number());
+}

@@ -6,7 +6,8 @@
 //! f* = (|c| − 2)² = (√5.25 − 2)².
 //!
 //! `--sleep-ms N` waits N ms before answering (to kill workers mid-job);
-//! `--noop` answers f = 0 with no constraints at once (the benchmark).
+//! `--noop` answers f = 0 with no constraints at once (the benchmark);
+//! `--extreme-at K V` answers f = g = V (e.g. -1e308) for design K.
 
 use std::io::Read;
 
@@ -32,6 +33,19 @@ fn main() {
             std::process::exit(2);
         }
     };
+    if let Some(i) = args.iter().position(|a| a == "--extreme-at")
+        && let (Some(k), Some(value)) = (
+            args.get(i + 1).and_then(|s| s.parse::<i64>().ok()),
+            args.get(i + 2).and_then(|s| s.parse::<f64>().ok()),
+        )
+        && v["design_index"].as_i64() == Some(k)
+    {
+        println!(
+            "{}",
+            serde_json::json!({"objective": value, "constraints": [value]})
+        );
+        return;
+    }
     let x = |n: &str| v["variables"][n].as_f64().unwrap_or(f64::NAN);
     let (x1, x2, x3) = (x("x1"), x("x2"), x("x3"));
     let f = (x1 - 1.0).powi(2) + (x2 - 2.0).powi(2) + (x3 + 0.5).powi(2);
