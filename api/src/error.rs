@@ -75,6 +75,11 @@ pub mod codes {
     pub const LEASE_EXPIRED: &str = "lease_expired";
     /// Something failed inside the server; the message leaks nothing internal (500).
     pub const INTERNAL: &str = "internal";
+    /// The coordinator's disk is full: nothing of the request was stored; retry
+    /// once space is freed (507).
+    pub const STORAGE_FULL: &str = "storage_full";
+    /// Every connection is serving a request; retry shortly (503).
+    pub const OVERLOADED: &str = "overloaded";
 }
 
 /// The JSON body of every error response: `{"error": {"code", "message", "field"}}`.

@@ -5,7 +5,7 @@
 //! designs equal an undisturbed run's.
 //!
 //! Needs root and iproute2 (`ip netns`). Elsewhere it is skipped with a message,
-//! unless `ROTOR_REQUIRE_NETNS=1` (CI sets it), which makes a missing capability a
+//! unless `ROTOR_REQUIRE_ROOT_TESTS=1` (CI sets it), which makes a missing capability a
 //! failure.
 
 use rotor_api::client::Client;
@@ -94,7 +94,7 @@ fn metric(client: &Client, name: &str) -> f64 {
 
 #[test]
 fn a_partitioned_worker_loses_its_lease_and_its_late_result_is_refused() {
-    let required = std::env::var("ROTOR_REQUIRE_NETNS").is_ok_and(|v| v == "1");
+    let required = std::env::var("ROTOR_REQUIRE_ROOT_TESTS").is_ok_and(|v| v == "1");
     // SAFETY: geteuid has no preconditions.
     let root = unsafe { libc::geteuid() } == 0;
     let host = if root {
@@ -105,9 +105,11 @@ fn a_partitioned_worker_loses_its_lease_and_its_late_result_is_refused() {
     let Some(host) = host else {
         assert!(
             !required,
-            "ROTOR_REQUIRE_NETNS=1 but `ip netns add` is not possible here (root: {root})"
+            "ROTOR_REQUIRE_ROOT_TESTS=1 but `ip netns add` is not possible here (root: {root})"
         );
-        eprintln!("skipped: needs root and `ip netns` (set ROTOR_REQUIRE_NETNS=1 to require it)");
+        eprintln!(
+            "skipped: needs root and `ip netns` (set ROTOR_REQUIRE_ROOT_TESTS=1 to require it)"
+        );
         return;
     };
     let dir = tempfile::tempdir().unwrap();

@@ -78,14 +78,32 @@ impl From<SchedError> for ApiError {
             SchedError::BadRequest { field, message } => {
                 Self::bad_request(message).with_field(field)
             }
-            SchedError::Store(e) => Self::internal(e),
+            SchedError::Store(e) => Self::from(e),
             SchedError::Internal(m) => Self::internal(m),
         }
     }
 }
 
+/// Whether the database failed for want of disk space: SQLITE_FULL (13), or an
+/// I/O error whose cause is ENOSPC/EDQUOT.
+pub fn is_storage_full(e: &sqlx::Error) -> bool {
+    match e {
+        sqlx::Error::Database(d) => d.code().is_some_and(|c| c == "13"),
+        sqlx::Error::Io(io) => matches!(io.raw_os_error(), Some(libc::ENOSPC | libc::EDQUOT)),
+        _ => false,
+    }
+}
+
 impl From<sqlx::Error> for ApiError {
     fn from(e: sqlx::Error) -> Self {
+        if is_storage_full(&e) {
+            tracing::error!(error = %e, "the database's disk is full");
+            return Self::new(
+                StatusCode::INSUFFICIENT_STORAGE,
+                codes::STORAGE_FULL,
+                "the coordinator's disk is full: nothing of this request was stored; retry once space is freed",
+            );
+        }
         Self::internal(e)
     }
 }

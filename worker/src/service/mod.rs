@@ -412,7 +412,12 @@ fn deliver<T>(
     let never = AtomicBool::new(false);
     loop {
         match post() {
-            Err(e) if e.is_transport() && Instant::now() < give_up => {
+            // The coordinator unreachable, overloaded (503) or out of disk (507):
+            // nothing was stored, the same post later is answered as the first.
+            Err(e)
+                if (e.is_transport() || matches!(e.status(), Some(503 | 507)))
+                    && Instant::now() < give_up =>
+            {
                 tracing::warn!(error = %e, "cannot post the result; retrying");
                 backoff.wait(if stop.load(Ordering::Relaxed) {
                     &never
