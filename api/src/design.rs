@@ -31,6 +31,7 @@ pub struct Design {
 
 /// Where a design comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum DesignPhase {
     /// Design 0 at the baseline values.
@@ -46,6 +47,16 @@ pub enum DesignPhase {
     /// One of the designs given up front by a study's `[sweep]`.
     Sweep,
 }
+
+crate::states::order_by_name!(DesignPhase);
+crate::states::names!(DesignPhase, "design phase", {
+    Baseline => "baseline",
+    StartingSet => "starting_set",
+    Optimization => "optimization",
+    Restoration => "restoration",
+    User => "user",
+    Sweep => "sweep",
+});
 
 /// One named behaviour constraint value, feasible when ≤ 0.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -54,6 +54,7 @@ id_type!(
 
 /// What a job computes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum JobKind {
     /// Trim, periodic response, Floquet stability and root loads of one design.
@@ -65,6 +66,13 @@ pub enum JobKind {
     /// One run of an external analysis command.
     External,
 }
+
+crate::states::names!(JobKind, "job kind", {
+    Trim => "trim",
+    Perturb => "perturb",
+    Assemble => "assemble",
+    External => "external",
+});
 
 /// A unit of work handed to a worker.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -7,6 +7,7 @@ pub mod design;
 pub mod error;
 pub mod jobs;
 pub mod recipe;
+pub mod states;
 pub mod study;
 
 pub use design::{ConstraintValue, Design, DesignPhase, Evaluation};
@@ -17,4 +18,5 @@ pub use jobs::{
     MAX_JOBS_PER_LEASE, MAX_RESULTS_PER_BATCH, StudyId, UNVERSIONED_ANALYSIS, WorkerId,
 };
 pub use recipe::{JobInput, PERTURBATIONS, Stage, StageNode, job_graph};
+pub use states::{DesignState, JobState, StudyPhase, StudyState, UnknownName};
 pub use study::StudySpec;
