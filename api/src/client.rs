@@ -1,9 +1,8 @@
 //! A typed blocking HTTP client of the coordinator (feature `client`), for workers
 //! and the command line.
 
+use serde::Serialize;
 use serde::de::DeserializeOwned;
-use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 use std::time::Duration;
 
 use crate::error::ErrorBody;
@@ -12,6 +11,7 @@ use crate::jobs::{
     LeaseRequest,
 };
 use crate::study::StudySpec;
+use crate::views::{DesignView, StudySummary};
 
 /// What went wrong talking to the coordinator.
 #[derive(Debug, thiserror::Error)]
@@ -55,92 +55,6 @@ impl ClientError {
             _ => None,
         }
     }
-}
-
-/// A study's state as `GET /v1/studies/{id}` reports it (the fields a client needs).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct StudyStatus {
-    /// Id.
-    pub id: String,
-    /// Name.
-    pub name: String,
-    /// running | finished | failed | cancelled.
-    pub state: String,
-    /// starting_set | main | restoration | done.
-    pub phase: String,
-    /// Optimizer calls so far.
-    #[serde(default)]
-    pub iterations: i64,
-    /// Designs proposed.
-    #[serde(default)]
-    pub designs_total: i64,
-    /// Designs evaluated.
-    #[serde(default)]
-    pub designs_evaluated: i64,
-    /// Designs failed.
-    #[serde(default)]
-    pub designs_failed: i64,
-    /// Designs pending.
-    #[serde(default)]
-    pub designs_in_flight: i64,
-    /// Best feasible design so far.
-    #[serde(default)]
-    pub best_feasible: Option<BestFeasible>,
-    /// Why it finished.
-    #[serde(default)]
-    pub finish_reason: Option<String>,
-    /// Why it failed.
-    #[serde(default)]
-    pub error: Option<String>,
-    /// The analysis build its jobs are pinned to.
-    #[serde(default)]
-    pub analysis: Option<String>,
-}
-
-impl StudyStatus {
-    /// Whether the study will change no more.
-    pub fn is_over(&self) -> bool {
-        self.state != "running"
-    }
-}
-
-/// The best feasible design of a study.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct BestFeasible {
-    /// Index.
-    pub index: i64,
-    /// Objective.
-    pub objective: f64,
-    /// Variables by name.
-    pub variables: BTreeMap<String, f64>,
-}
-
-/// A design as `GET /v1/studies/{id}/designs` lists it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct DesignRecord {
-    /// k.
-    pub index: i64,
-    /// Phase.
-    pub phase: String,
-    /// pending | evaluated | failed | cancelled.
-    pub state: String,
-    /// D by name.
-    pub variables: BTreeMap<String, f64>,
-    /// A sweep design's study-file parameters by dotted path (empty otherwise).
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
-    pub parameters: BTreeMap<String, f64>,
-    /// f.
-    #[serde(default)]
-    pub objective: Option<f64>,
-    /// g by name.
-    #[serde(default)]
-    pub constraints: Option<BTreeMap<String, f64>>,
-    /// Feasible.
-    #[serde(default)]
-    pub feasible: Option<bool>,
-    /// Why it failed.
-    #[serde(default)]
-    pub failure: Option<String>,
 }
 
 /// The coordinator's client.
@@ -257,23 +171,23 @@ impl Client {
     }
 
     /// Submits a study; returns its status (with its id).
-    pub fn create_study(&self, spec: &StudySpec) -> Result<StudyStatus, ClientError> {
+    pub fn create_study(&self, spec: &StudySpec) -> Result<StudySummary, ClientError> {
         self.post("/v1/studies", spec)?
             .ok_or_else(|| ClientError::Decode("empty answer".into()))
     }
 
     /// A study's status.
-    pub fn study(&self, id: &str) -> Result<StudyStatus, ClientError> {
+    pub fn study(&self, id: &str) -> Result<StudySummary, ClientError> {
         self.get_json(&format!("/v1/studies/{id}"))
     }
 
     /// A study's designs, by index.
-    pub fn designs(&self, id: &str) -> Result<Vec<DesignRecord>, ClientError> {
+    pub fn designs(&self, id: &str) -> Result<Vec<DesignView>, ClientError> {
         self.get_json(&format!("/v1/studies/{id}/designs"))
     }
 
     /// Cancels a study.
-    pub fn cancel(&self, id: &str) -> Result<StudyStatus, ClientError> {
+    pub fn cancel(&self, id: &str) -> Result<StudySummary, ClientError> {
         self.post(&format!("/v1/studies/{id}/cancel"), &serde_json::json!({}))?
             .ok_or_else(|| ClientError::Decode("empty answer".into()))
     }

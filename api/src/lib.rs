@@ -9,6 +9,7 @@ pub mod jobs;
 pub mod recipe;
 pub mod states;
 pub mod study;
+pub mod views;
 
 pub use design::{ConstraintValue, Design, DesignPhase, Evaluation};
 pub use error::{ErrorBody, ErrorDetail, SpecError};

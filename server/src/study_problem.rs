@@ -6,7 +6,7 @@
 //! constraints and fits every one of them.
 
 use rotor_api::study::{AnalysisChoice, StartingSet};
-use rotor_api::{DesignPhase, Evaluation, StudySpec};
+use rotor_api::{DesignPhase, Evaluation, StudyPhase, StudySpec};
 
 use crate::optimize::{
     Funnel, MoveLimitStage, MoveLimits, Origin, Outcome, Phase, Problem, RestorationSettings,
@@ -229,12 +229,12 @@ pub fn design_phase(index: u32, origin: &Origin, spec: &StudySpec) -> DesignPhas
     }
 }
 
-/// The study's phase name from the phase of its latest design.
-pub fn study_phase(phase: Phase) -> &'static str {
+/// The study's phase from the phase of its latest design.
+pub fn study_phase(phase: Phase) -> StudyPhase {
     match phase {
-        Phase::StartingSet | Phase::Repair => "starting_set",
-        Phase::Main | Phase::External => "main",
-        Phase::Restoration => "restoration",
+        Phase::StartingSet | Phase::Repair => StudyPhase::StartingSet,
+        Phase::Main | Phase::External => StudyPhase::Main,
+        Phase::Restoration => StudyPhase::Restoration,
     }
 }
 

@@ -4,7 +4,7 @@
 //! the numbers it was judged on. The thresholds turn the paper's words into numbers
 //! ("about 2.5 % of the chord" → 1 to 4 %c); they are stated in the doc's table.
 
-use rotor_api::client::DesignRecord;
+use rotor_api::views::DesignView;
 
 /// One finding: holds or not, and the numbers.
 #[derive(Debug, Clone, PartialEq)]
@@ -17,13 +17,13 @@ pub struct Finding {
 /// What the judge needs besides the designs: the mode of each `zeta_k` constraint
 /// (basis order, e.g. `["lag1", "flap1", ...]`) and the studies' ΔM_y, ΔM_x.
 pub struct CaseInfo<'a> {
-    pub designs: &'a [DesignRecord],
+    pub designs: &'a [DesignView],
     pub modes: &'a [String],
     pub delta_m_y: f64,
     pub delta_m_x: f64,
 }
 
-fn g(d: &DesignRecord, name: &str) -> f64 {
+fn g(d: &DesignView, name: &str) -> f64 {
     d.constraints
         .as_ref()
         .and_then(|c| c.get(name).copied())
@@ -31,35 +31,38 @@ fn g(d: &DesignRecord, name: &str) -> f64 {
 }
 
 /// T_F (s) from the constraint g = T_F/T_F,limit − 1 with the paper's 2 s limit.
-pub fn t_f(d: &DesignRecord) -> f64 {
+pub fn t_f(d: &DesignView) -> f64 {
     (g(d, "t_f") + 1.0) * 2.0
 }
 
-fn no_inflexion(d: &DesignRecord) -> bool {
+fn no_inflexion(d: &DesignView) -> bool {
     (t_f(d) - 5.0).abs() < 1e-9
 }
 
-fn zeta(c: &CaseInfo, d: &DesignRecord, mode: &str) -> f64 {
+fn zeta(c: &CaseInfo, d: &DesignView, mode: &str) -> f64 {
     c.modes
         .iter()
         .position(|m| m == mode)
         .map_or(f64::NAN, |k| g(d, &format!("zeta_{}", k + 1)))
 }
 
-fn evaluated(designs: &[DesignRecord]) -> Vec<&DesignRecord> {
-    designs.iter().filter(|d| d.state == "evaluated").collect()
+fn evaluated(designs: &[DesignView]) -> Vec<&DesignView> {
+    designs
+        .iter()
+        .filter(|d| d.state == rotor_api::DesignState::Evaluated)
+        .collect()
 }
 
-fn obj(d: &DesignRecord) -> f64 {
+fn obj(d: &DesignView) -> f64 {
     d.objective.unwrap_or(f64::NAN)
 }
 
-fn feasible(d: &DesignRecord) -> bool {
+fn feasible(d: &DesignView) -> bool {
     d.feasible == Some(true)
 }
 
 /// The best feasible design (the study's answer).
-pub fn best_feasible<'a>(designs: &[&'a DesignRecord]) -> Option<&'a DesignRecord> {
+pub fn best_feasible<'a>(designs: &[&'a DesignView]) -> Option<&'a DesignView> {
     designs
         .iter()
         .copied()
@@ -71,7 +74,7 @@ fn f(id: &'static str, holds: bool, ours: String) -> Finding {
     Finding { id, holds, ours }
 }
 
-fn var(d: &DesignRecord, n: &str) -> f64 {
+fn var(d: &DesignView, n: &str) -> f64 {
     d.variables.get(n).copied().unwrap_or(f64::NAN)
 }
 
@@ -84,7 +87,10 @@ pub fn case1(c: &CaseInfo) -> Vec<Finding> {
         obj(b) > 0.0 && no_inflexion(b) && !feasible(b),
         format!("ζ_P {:+.3} 1/s, T_F {:.2} s", obj(b), t_f(b)),
     )];
-    let res: Vec<_> = ds.iter().filter(|d| d.phase == "restoration").collect();
+    let res: Vec<_> = ds
+        .iter()
+        .filter(|d| d.phase == rotor_api::DesignPhase::Restoration)
+        .collect();
     let feas: Vec<i64> = ds.iter().filter(|d| feasible(d)).map(|d| d.index).collect();
     out.push(f(
         "C1.2",

@@ -4,8 +4,9 @@
 pub mod findings;
 
 use rotor_api::StudySpec;
-use rotor_api::client::{Client, DesignRecord, StudyStatus};
+use rotor_api::client::Client;
 use rotor_api::study::{AnalysisChoice, Bounds, DesignVariable, ExternalAnalysis, VariableTarget};
+use rotor_api::views::{DesignView, StudySummary};
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -288,7 +289,7 @@ impl Drop for Worker {
 }
 
 /// Polls the study until it is over (panics after `timeout`).
-pub fn wait_over(client: &Client, id: &str, timeout: Duration) -> StudyStatus {
+pub fn wait_over(client: &Client, id: &str, timeout: Duration) -> StudySummary {
     let t0 = Instant::now();
     loop {
         match client.study(id) {
@@ -308,8 +309,8 @@ pub fn wait_until(
     client: &Client,
     id: &str,
     timeout: Duration,
-    pred: impl Fn(&StudyStatus) -> bool,
-) -> StudyStatus {
+    pred: impl Fn(&StudySummary) -> bool,
+) -> StudySummary {
     let t0 = Instant::now();
     loop {
         if let Ok(s) = client.study(id)
@@ -327,7 +328,7 @@ pub fn wait_until(
 
 /// The designs as comparable data: index, phase, state, variables and objective and
 /// constraints as bit patterns.
-pub fn fingerprint(designs: &[DesignRecord]) -> Vec<String> {
+pub fn fingerprint(designs: &[DesignView]) -> Vec<String> {
     designs
         .iter()
         .map(|d| {

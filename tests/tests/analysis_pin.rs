@@ -68,7 +68,7 @@ fn a_study_keeps_to_the_analysis_build_of_its_first_result() {
         &["--worker-id", "b", "--analysis-id", "other-build"],
     );
     let s = wait_over(&client, &first, Duration::from_secs(60));
-    assert_eq!(s.state, "finished", "{s:?}");
+    assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
     let done = provenance(&client, &first, s.designs_total);
     assert_eq!(done.len() as i64, s.designs_total);
     for (worker, analysis) in &done {
@@ -79,7 +79,7 @@ fn a_study_keeps_to_the_analysis_build_of_its_first_result() {
     a.kill();
     let second = client.create_study(&analytic_study(4)).unwrap().id;
     let s = wait_over(&client, &second, Duration::from_secs(60));
-    assert_eq!(s.state, "finished", "{s:?}");
+    assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
     assert_eq!(s.analysis.as_deref(), Some("other-build"));
     for (worker, analysis) in provenance(&client, &second, s.designs_total) {
         assert_eq!((worker.as_str(), analysis.as_str()), ("b", "other-build"));

@@ -1,12 +1,12 @@
 //! The analytic 3-variable study end to end: `rotor run` with 2 workers reaches the
 //! known optimum; 1 and 3 workers give the same designs and evaluations bit for bit.
 
-use rotor_api::client::DesignRecord;
+use rotor_api::views::DesignView;
 use rotor_e2e::{analytic_optimum, analytic_study, binaries, fingerprint, write_worker_config};
 use std::process::Command;
 
 /// Runs `rotor run` on the analytic study with `workers`; returns the designs.
-fn rotor_run(workers: usize) -> (serde_json::Value, Vec<DesignRecord>) {
+fn rotor_run(workers: usize) -> (serde_json::Value, Vec<DesignView>) {
     let dir = tempfile::tempdir().unwrap();
     let study = dir.path().join("analytic.toml");
     std::fs::write(&study, analytic_study(14).to_toml_string().unwrap()).unwrap();
@@ -31,7 +31,7 @@ fn rotor_run(workers: usize) -> (serde_json::Value, Vec<DesignRecord>) {
     );
     assert!(db.exists(), "the database is left for inspection");
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
-    let designs: Vec<DesignRecord> = serde_json::from_value(v["designs"].clone()).unwrap();
+    let designs: Vec<DesignView> = serde_json::from_value(v["designs"].clone()).unwrap();
     (v["study"].clone(), designs)
 }
 
@@ -68,7 +68,8 @@ fn rotor_run_with_two_workers_reaches_the_analytic_optimum() {
     assert!(
         designs
             .iter()
-            .all(|d| d.state == "evaluated" || d.state == "cancelled")
+            .all(|d| d.state == rotor_api::DesignState::Evaluated
+                || d.state == rotor_api::DesignState::Cancelled)
     );
 }
 

@@ -4,11 +4,11 @@
 //! better than the baseline's (README "The paper's three cases"); `rotor plot`
 //! draws its histories.
 
-use rotor_api::client::DesignRecord;
+use rotor_api::views::DesignView;
 use rotor_e2e::binaries;
 use std::process::Command;
 
-fn rotor_run(workers: usize) -> (serde_json::Value, Vec<DesignRecord>) {
+fn rotor_run(workers: usize) -> (serde_json::Value, Vec<DesignView>) {
     let dir = tempfile::tempdir().unwrap();
     let study = concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -78,7 +78,7 @@ fn case1_runs_end_to_end_and_does_not_depend_on_worker_count() {
     assert_eq!(s1["state"], "finished", "{s1}");
     assert_eq!(d1, d2, "1 and 2 workers differ");
     assert!(
-        d1.iter().all(|d| d.state != "failed"),
+        d1.iter().all(|d| d.state != rotor_api::DesignState::Failed),
         "a design failed: {d1:?}"
     );
     let baseline = d1[0].objective.expect("baseline evaluated");

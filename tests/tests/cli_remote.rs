@@ -4,7 +4,7 @@
 //! to its end, `show --server` reads the same designs back and `plot --server`
 //! draws them.
 
-use rotor_api::client::DesignRecord;
+use rotor_api::views::DesignView;
 use rotor_e2e::{Server, Worker, analytic_study, binaries, fingerprint, write_worker_config};
 use std::process::{Command, Output};
 
@@ -75,13 +75,13 @@ fn submit_wait_and_show_against_a_running_coordinator() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["study"]["state"], "finished");
     let id = v["study"]["id"].as_str().unwrap().to_string();
-    let designs: Vec<DesignRecord> = serde_json::from_value(v["designs"].clone()).unwrap();
+    let designs: Vec<DesignView> = serde_json::from_value(v["designs"].clone()).unwrap();
     assert_eq!(designs.len(), 8);
 
     let out = rotor(&["show", "--server", &server.url, "--study", &id, "--json"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let shown: Vec<DesignRecord> = serde_json::from_value(v["designs"].clone()).unwrap();
+    let shown: Vec<DesignView> = serde_json::from_value(v["designs"].clone()).unwrap();
     assert_eq!(fingerprint(&shown), fingerprint(&designs));
     let out = rotor(&["show", "--server", &server.url]);
     assert!(text(&out.stdout).contains(&id), "{}", text(&out.stdout));

@@ -24,7 +24,7 @@ fn reference() -> Vec<String> {
     let client = Client::new(&server.url, Some(TOKEN.into()));
     let id = submit(&client);
     let s = wait_over(&client, &id, Duration::from_secs(60));
-    assert_eq!(s.state, "finished", "{s:?}");
+    assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
     fingerprint(&client.designs(&id).unwrap())
 }
 
@@ -66,7 +66,7 @@ fn a_worker_killed_mid_job_changes_nothing() {
     let cfg = write_worker_config(&fast, &[]);
     let _b = Worker::start(&server.url, TOKEN, &cfg, 1);
     let s = wait_over(&client, &id, Duration::from_secs(60));
-    assert_eq!(s.state, "finished", "{s:?}");
+    assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
     assert!(
         metric(&client, "rotor_lease_expiries_total") >= 1.0,
         "the killed worker's lease expired"
@@ -110,7 +110,7 @@ fn the_coordinator_killed_mid_study_and_restarted_changes_nothing() {
     let s2 = Server::start(&db, TOKEN, &["--bind", &addr]);
     assert_eq!(s2.url, s1.url);
     let s = wait_over(&client, &id, Duration::from_secs(60));
-    assert_eq!(s.state, "finished", "{s:?}");
+    assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
     assert_eq!(fingerprint(&client.designs(&id).unwrap()), expected);
 }
 
@@ -181,6 +181,6 @@ fn a_worker_leasing_for_six_slots_at_once_changes_nothing() {
     let client = Client::new(&server.url, Some(TOKEN.into()));
     let id = submit(&client);
     let s = wait_over(&client, &id, Duration::from_secs(60));
-    assert_eq!(s.state, "finished", "{s:?}");
+    assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
     assert_eq!(fingerprint(&client.designs(&id).unwrap()), expected);
 }

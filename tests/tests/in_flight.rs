@@ -107,7 +107,7 @@ fn run(reversed: bool) -> Vec<String> {
         }
     }
     let s = wait_over(&client, &id, Duration::from_secs(10));
-    assert_eq!(s.state, "finished", "{s:?}");
+    assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
     fingerprint(&client.designs(&id).unwrap())
 }
 
@@ -167,7 +167,7 @@ fn run_batched() -> Vec<String> {
         }
     }
     let s = wait_over(&client, &id, Duration::from_secs(10));
-    assert_eq!(s.state, "finished", "{s:?}");
+    assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
     fingerprint(&client.designs(&id).unwrap())
 }
 

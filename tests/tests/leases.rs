@@ -26,7 +26,7 @@ fn heartbeats_keep_a_job_longer_than_its_lease() {
     let _w = Worker::start(&server.url, TOKEN, &cfg, 2);
     let id = client.create_study(&analytic_study(4)).unwrap().id;
     let s = wait_over(&client, &id, Duration::from_secs(60));
-    assert_eq!(s.state, "finished", "{s:?}");
+    assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
     assert_eq!(s.designs_evaluated, 4);
     assert_eq!(metric(&client, "rotor_lease_expiries_total"), 0.0);
 }
@@ -72,7 +72,7 @@ fn a_job_whose_leases_keep_expiring_fails_its_design() {
     assert_eq!(metric(&client, "rotor_lease_expiries_total"), 2.0);
     assert_eq!(metric(&client, "rotor_job_retries_total"), 1.0);
     // The optimizer treats the failure as an infeasible design and goes on.
-    assert_eq!(s.state, "running");
+    assert_eq!(s.state, rotor_api::StudyState::Running);
     let cfg = write_worker_config(dir.path(), &[]);
     let _w = Worker::start(&server.url, TOKEN, &cfg, 1);
     let s = wait_over(&client, &id, Duration::from_secs(60));

@@ -3,7 +3,7 @@
 //! `docs/paper-reproduction.md`). Every row the doc marks reproduced is asserted
 //! here, so none regresses silently; the others are printed with our numbers.
 
-use rotor_api::client::DesignRecord;
+use rotor_api::views::DesignView;
 use rotor_e2e::binaries;
 use rotor_e2e::findings::{self, CaseInfo, Finding};
 use std::process::Command;
@@ -15,7 +15,7 @@ fn study(name: &str) -> String {
     format!("{}/../studies/{name}.toml", env!("CARGO_MANIFEST_DIR"))
 }
 
-fn run(name: &str, dir: &std::path::Path) -> Vec<DesignRecord> {
+fn run(name: &str, dir: &std::path::Path) -> Vec<DesignView> {
     let out = Command::new(&binaries().rotor)
         .args(["run", &study(name), "--workers", "2", "--quiet", "--json"])
         .arg("--db")

@@ -100,9 +100,14 @@ fn cancel_and_read_auth() {
     let e = anon.study(&id).unwrap_err();
     assert_eq!((e.status(), e.code()), (Some(401), Some("unauthorized")));
     let s = client.cancel(&id).unwrap();
-    assert_eq!(s.state, "cancelled");
+    assert_eq!(s.state, rotor_api::StudyState::Cancelled);
     let designs = client.designs(&id).unwrap();
-    assert!(!designs.is_empty() && designs.iter().all(|d| d.state == "cancelled"));
+    assert!(
+        !designs.is_empty()
+            && designs
+                .iter()
+                .all(|d| d.state == rotor_api::DesignState::Cancelled)
+    );
     let e = client.cancel(&id).unwrap_err();
     assert_eq!((e.status(), e.code()), (Some(409), Some("conflict")));
 }

@@ -3,7 +3,7 @@
 //! starting another, and the designs equal those of an uninterrupted run. `--new`
 //! starts a second study; `rotor show` reads them back.
 
-use rotor_api::client::DesignRecord;
+use rotor_api::views::DesignView;
 use rotor_e2e::{analytic_study, binaries, fingerprint, write_worker_config};
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
@@ -22,7 +22,7 @@ fn rotor(study: &Path, db: &Path, config: &Path, extra: &[&str]) -> Command {
     c
 }
 
-fn finished(out: Output) -> (serde_json::Value, Vec<DesignRecord>, String) {
+fn finished(out: Output) -> (serde_json::Value, Vec<DesignView>, String) {
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr).to_string();
     assert!(out.status.success(), "{}: {stdout}\n{stderr}", out.status);
@@ -103,7 +103,7 @@ fn an_interrupted_run_resumes_with_the_same_designs() {
     assert!(text.contains(&id) && text.contains(again["id"].as_str().unwrap()));
     let out = show(&["--study", &id, "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let shown: Vec<DesignRecord> = serde_json::from_value(v["designs"].clone()).unwrap();
+    let shown: Vec<DesignView> = serde_json::from_value(v["designs"].clone()).unwrap();
     assert_eq!(fingerprint(&shown), fingerprint(&straight));
     let out = show(&["--study", &id, "--csv"]);
     let csv = String::from_utf8_lossy(&out.stdout);

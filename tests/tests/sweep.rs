@@ -6,7 +6,7 @@
 //! `rotor show` (table and CSV) lists the parameter, `rotor plot` draws one figure
 //! per parameter.
 
-use rotor_api::client::DesignRecord;
+use rotor_api::views::DesignView;
 use rotor_e2e::{binaries, fingerprint};
 use std::path::Path;
 use std::process::{Command, Output};
@@ -45,7 +45,7 @@ fn ok(out: Output, what: &str) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
-fn rotor_run(study: &Path, db: &Path) -> (serde_json::Value, Vec<DesignRecord>) {
+fn rotor_run(study: &Path, db: &Path) -> (serde_json::Value, Vec<DesignView>) {
     let out = Command::new(&binaries().rotor)
         .arg("run")
         .arg(study)
@@ -70,8 +70,7 @@ fn a_grid_sweep_runs_through_the_service_reproducibly() {
     assert_eq!(s1["finish_reason"], "sweep_complete", "{s1}");
     assert_eq!(s2["finish_reason"], "sweep_complete");
     assert_eq!(fingerprint(&d1), fingerprint(&d2), "two runs differ");
-    let params =
-        |d: &[DesignRecord]| -> Vec<_> { d.iter().map(|x| x.parameters.clone()).collect() };
+    let params = |d: &[DesignView]| -> Vec<_> { d.iter().map(|x| x.parameters.clone()).collect() };
     assert_eq!(params(&d1), params(&d2));
 
     // The grid, first parameter slowest; every design evaluated.
@@ -81,8 +80,8 @@ fn a_grid_sweep_runs_through_the_service_reproducibly() {
         .collect();
     assert_eq!(got, [(5.5, 0.8), (5.5, 1.0), (7.0, 0.8), (7.0, 1.0)]);
     for d in &d1 {
-        assert_eq!(d.phase, "sweep");
-        assert_eq!(d.state, "evaluated", "{d:?}");
+        assert_eq!(d.phase, rotor_api::DesignPhase::Sweep);
+        assert_eq!(d.state, rotor_api::DesignState::Evaluated, "{d:?}");
         assert_eq!((d.variables["x_i"], d.variables["x_a"]), (0.0, 0.0));
     }
 
@@ -211,6 +210,7 @@ fn rest_refuses_a_bad_sweep_and_lists_a_good_ones_designs() {
     assert!(
         designs
             .iter()
-            .all(|d| d.phase == "sweep" && d.state == "pending")
+            .all(|d| d.phase == rotor_api::DesignPhase::Sweep
+                && d.state == rotor_api::DesignState::Pending)
     );
 }

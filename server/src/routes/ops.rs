@@ -3,6 +3,7 @@
 use axum::extract::State;
 use axum::http::header;
 use axum::response::IntoResponse;
+use rotor_api::JobState;
 use std::fmt::Write;
 use std::sync::Arc;
 
@@ -45,10 +46,10 @@ pub async fn metrics(State(app): State<Arc<App>>) -> Result<impl IntoResponse, A
         s,
         "# HELP rotor_jobs Jobs by state.\n# TYPE rotor_jobs gauge"
     );
-    for state in ["waiting", "ready", "leased", "done", "failed", "cancelled"] {
+    for &state in JobState::ALL {
         let n = by_state
             .iter()
-            .find(|(k, _)| k == state)
+            .find(|(k, _)| *k == state)
             .map_or(0, |(_, n)| *n);
         let _ = writeln!(s, "rotor_jobs{{state=\"{state}\"}} {n}");
     }

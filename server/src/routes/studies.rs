@@ -4,16 +4,15 @@ use axum::Json;
 use axum::extract::{Path, Query, State};
 use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
-use rotor_api::StudySpec;
 use rotor_api::study::is_parameter_path;
+use rotor_api::views::{BestView, DesignJob, DesignView, IterationView, StudySummary};
+use rotor_api::{JobState, StudySpec};
 use serde::Deserialize;
 use std::sync::Arc;
 
 use super::App;
 use super::error::{ApiError, RawBody};
-use super::views::{
-    BestView, DesignView, IterationView, ProposedView, StudySummary, variable_names,
-};
+use super::views::{design_view, proposed_view, study_summary, variable_names};
 use crate::store::{Conn, designs, jobs, steps, studies};
 use crate::study_problem;
 
@@ -34,7 +33,7 @@ async fn summary(
     super::views::overlay_leased(&mut jc, leased);
     let best = match designs::best_feasible(c, &st.id).await? {
         Some(d) => {
-            let v = DesignView::from_row(spec, &d)?;
+            let v = design_view(spec, &d)?;
             Some(BestView {
                 index: d.idx,
                 objective: d.objective.unwrap_or(f64::NAN),
@@ -43,7 +42,7 @@ async fn summary(
         }
         None => None,
     };
-    let mut summary = StudySummary::new(st, &dc, &jc, best);
+    let mut summary = study_summary(st, &dc, &jc, best);
     summary.analysis = app.sched.analysis_of(&st.id);
     Ok(summary)
 }
@@ -126,7 +125,7 @@ pub async fn list_designs(
     let rows = designs::list(&mut c, &id).await?;
     let views = rows
         .iter()
-        .map(|d| DesignView::from_row(&spec, d))
+        .map(|d| design_view(&spec, d))
         .collect::<Result<_, _>>()?;
     Ok(Json(views))
 }
@@ -149,7 +148,7 @@ pub async fn get_design(
     let d = designs::get(&mut c, &id, idx)
         .await?
         .ok_or_else(|| ApiError::not_found(format!("no design {idx} in study {id}")))?;
-    let mut v = DesignView::from_row(&spec, &d)?;
+    let mut v = design_view(&spec, &d)?;
     v.evaluation = d
         .evaluation
         .as_deref()
@@ -160,18 +159,19 @@ pub async fn get_design(
     v.jobs = Some(
         js.iter()
             .map(|j| {
-                let (state, attempts) = app
-                    .sched
-                    .shown_job(j.id)
-                    .unwrap_or((j.state.as_str(), j.attempts));
+                let (state, attempts) = app.sched.shown_job(j.id).unwrap_or((j.state, j.attempts));
                 // Provenance of a done job: the worker and the analysis build.
-                let done = state == "done";
-                serde_json::json!({
-                    "id": j.id.to_string(), "node": j.node, "kind": j.kind,
-                    "state": state, "attempts": attempts, "error": j.error,
-                    "worker_id": if done { j.worker_id.as_deref() } else { None },
-                    "analysis": if done { j.analysis.as_deref() } else { None },
-                })
+                let done = state == JobState::Done;
+                DesignJob {
+                    analysis: j.analysis.clone().filter(|_| done),
+                    attempts,
+                    error: j.error.clone(),
+                    id: j.id.to_string(),
+                    kind: j.kind,
+                    node: j.node,
+                    state,
+                    worker_id: j.worker_id.clone().filter(|_| done),
+                }
             })
             .collect(),
     );
@@ -195,7 +195,7 @@ pub async fn iterations(
         let designs = rows
             .iter()
             .filter(|d| d.step_seq == s.seq)
-            .map(|d| ProposedView::from_row(&spec, d))
+            .map(|d| proposed_view(&spec, d))
             .collect::<Result<_, _>>()?;
         out.push(IterationView {
             iteration: s.seq,
@@ -252,7 +252,7 @@ pub async fn export(
     let rows = designs::list(&mut c, &id).await?;
     let views: Vec<DesignView> = rows
         .iter()
-        .map(|d| DesignView::from_row(&spec, d))
+        .map(|d| design_view(&spec, d))
         .collect::<Result<_, _>>()?;
     match q.format.as_deref().unwrap_or("json") {
         "json" => {

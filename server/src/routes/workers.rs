@@ -4,17 +4,18 @@ use axum::Json;
 use axum::extract::{Path, Query, State};
 use axum::http::StatusCode;
 use axum::response::{IntoResponse, Response};
+use rotor_api::views::ReportAnswer;
 use rotor_api::{
     CompletionAnswer, CompletionBatch, CompletionItem, CompletionStatus, Heartbeat, JobFailure,
     JobResult, LeaseBatch, LeaseRequest, MAX_JOBS_PER_LEASE, MAX_RESULTS_PER_BATCH,
 };
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 use std::sync::Arc;
 use std::time::Duration;
 
 use super::App;
 use super::error::{ApiError, JsonBody};
-use crate::scheduler::{CompleteStatus, SchedError};
+use crate::scheduler::{ReportStatus, SchedError};
 
 /// Long-poll wait.
 #[derive(Debug, Deserialize, utoipa::IntoParams)]
@@ -22,14 +23,6 @@ pub struct LeaseQuery {
     /// How long to wait for a ready job (ms), bounded by the coordinator's maximum.
     #[param(value_type = Option<u64>)]
     pub wait_ms: Option<String>,
-}
-
-/// The answer to a completion or a failure report.
-#[derive(Debug, Serialize, utoipa::ToSchema)]
-pub struct ReportAnswer {
-    /// accepted | already_completed | requeued | failed.
-    #[schema(value_type = String)]
-    pub status: CompleteStatus,
 }
 
 /// Lease one ready job (or, with `max_jobs`, up to that many in one answer); 204
@@ -144,9 +137,9 @@ pub async fn complete_batch(
     let mut results = Vec::with_capacity(n);
     for (job_id, a) in ids.into_iter().zip(answers) {
         let (status, message) = match a {
-            Ok(CompleteStatus::Accepted) => (CompletionStatus::Accepted, None),
-            Ok(CompleteStatus::AlreadyCompleted) => (CompletionStatus::AlreadyCompleted, None),
-            Ok(s @ (CompleteStatus::Requeued | CompleteStatus::Failed)) => {
+            Ok(ReportStatus::Accepted) => (CompletionStatus::Accepted, None),
+            Ok(ReportStatus::AlreadyCompleted) => (CompletionStatus::AlreadyCompleted, None),
+            Ok(s @ (ReportStatus::Requeued | ReportStatus::Failed)) => {
                 return Err(ApiError::internal(format!("a completion answered {s:?}")));
             }
             Err(SchedError::LeaseGone(m)) => (CompletionStatus::LeaseExpired, Some(m)),

@@ -7,13 +7,13 @@
 //! study (`[sweep]`) calls [`crate::sweep::step`] in the optimizer's place, under
 //! the same rules: all its designs at creation, then waits, then the end.
 
-use rotor_api::{Design, DesignPhase, StudySpec, job_graph};
+use rotor_api::{Design, DesignPhase, JobState, StudyPhase, StudySpec, StudyState, job_graph};
 use serde_json::json;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use super::live::{LiveDesign, LiveJob, LiveState};
-use super::state::{Effects, StudyState};
+use super::state::{Effects, OpenStudy};
 use super::{SchedError, Scheduler, now_ms};
 use crate::optimize::{self, Evaluated, Outcome, Proposal};
 use crate::store::{Conn, designs, jobs, steps, studies};
@@ -40,12 +40,12 @@ impl Scheduler {
         &self,
         c: &mut Conn,
         fx: &mut Effects,
-        st: &mut StudyState,
+        st: &mut OpenStudy,
     ) -> Result<(), SchedError> {
         let mut stepped = false;
         loop {
             let k = st.settled_through + 1;
-            if st.state != "running" || !st.settled(k) {
+            if st.state != StudyState::Running || !st.settled(k) {
                 break;
             }
             self.run_step(c, fx, st, k).await?;
@@ -57,7 +57,7 @@ impl Scheduler {
                 &st.id,
                 st.settled_through,
                 st.step_count,
-                &st.phase,
+                st.phase,
                 now_ms(),
             )
             .await?;
@@ -71,7 +71,7 @@ impl Scheduler {
         &self,
         c: &mut Conn,
         fx: &mut Effects,
-        st: &mut StudyState,
+        st: &mut OpenStudy,
         through: i64,
     ) -> Result<(), SchedError> {
         // Designs after `through` are shown as pending even if already evaluated, so
@@ -104,8 +104,8 @@ impl Scheduler {
         fx.count("optimizer_steps", 1.0);
         let seq = st.step_count;
         let now = now_ms();
-        let mut phase = st.phase.clone();
-        let mut running = true;
+        let mut phase = st.phase;
+        let mut ended = None;
         match result {
             Ok(Proposal::Designs { designs: proposed }) => {
                 let first = st.history.len() as i64;
@@ -117,9 +117,9 @@ impl Scheduler {
                     self.add_design(c, fx, st, idx, seq, p, params).await?;
                     indices.push(idx);
                     phase = if st.spec.is_sweep() {
-                        "sweep".to_string()
+                        StudyPhase::Sweep
                     } else {
-                        study_problem::study_phase(p.origin.phase).to_string()
+                        study_problem::study_phase(p.origin.phase)
                     };
                 }
                 let record = json!({"kind": "designs", "designs": indices});
@@ -132,9 +132,9 @@ impl Scheduler {
                 let pending = st.history.iter().any(|d| d.index as i64 > through);
                 if !pending {
                     let msg = "the optimizer waits for designs that are not pending";
-                    self.end_study(c, fx, &st.id, "failed", None, Some(msg), None)
+                    self.end_study(c, fx, &st.id, StudyState::Failed, None, Some(msg), None)
                         .await?;
-                    running = false;
+                    ended = Some(StudyState::Failed);
                 }
             }
             Ok(Proposal::Finished { reason, best }) => {
@@ -155,28 +155,28 @@ impl Scheduler {
                     c,
                     fx,
                     &st.id,
-                    "finished",
+                    StudyState::Finished,
                     reason.as_str(),
                     None,
                     best.as_deref(),
                 )
                 .await?;
-                running = false;
+                ended = Some(StudyState::Finished);
                 tracing::info!(study = %st.id, ?reason, "study finished");
             }
             Err(e) => {
                 let msg = format!("optimizer: {e}");
                 let record = json!({"kind": "error", "error": msg});
                 steps::insert(c, &st.id, seq, through, "error", &record.to_string(), now).await?;
-                self.end_study(c, fx, &st.id, "failed", None, Some(&msg), None)
+                self.end_study(c, fx, &st.id, StudyState::Failed, None, Some(&msg), None)
                     .await?;
-                running = false;
+                ended = Some(StudyState::Failed);
                 tracing::warn!(study = %st.id, error = %msg, "study failed");
             }
         }
-        if !running {
-            phase = "done".into();
-            st.state = "ended".into();
+        if let Some(state) = ended {
+            phase = StudyPhase::Done;
+            st.state = state;
         }
         st.settled_through = through;
         st.step_count = seq + 1;
@@ -191,7 +191,7 @@ impl Scheduler {
         c: &mut Conn,
         fx: &mut Effects,
         id: &str,
-        state: &str,
+        state: StudyState,
         reason: Option<&str>,
         error: Option<&str>,
         best: Option<&str>,
@@ -211,7 +211,7 @@ impl Scheduler {
         &self,
         c: &mut Conn,
         fx: &mut Effects,
-        st: &mut StudyState,
+        st: &mut OpenStudy,
         idx: i64,
         seq: i64,
         p: &optimize::ProposedDesign,
@@ -219,8 +219,6 @@ impl Scheduler {
     ) -> Result<(), SchedError> {
         let spec = st.spec.clone();
         let phase = study_problem::design_phase(idx as u32, &p.origin, &spec);
-        let phase_name = serde_json::to_value(phase)?;
-        let phase_name = phase_name.as_str().unwrap_or("user");
         let variables = serde_json::to_string(&p.variables)?;
         let origin = serde_json::to_string(&p.origin)?;
         let params_json = (!parameters.is_empty())
@@ -233,7 +231,7 @@ impl Scheduler {
                 idx,
                 variables: &variables,
                 origin: &origin,
-                phase: phase_name,
+                phase,
                 step_seq: seq,
                 report: &serde_json::to_string(&p.report)?,
                 parameters: params_json.as_deref(),
@@ -244,7 +242,7 @@ impl Scheduler {
         // Parsed back, as a restart would read them.
         let values: Vec<f64> = serde_json::from_str(&variables)?;
         let params = parse_parameters(params_json.as_deref())?;
-        let design = wire_parts(&spec, &st.id, idx, &values, &params, phase_name, seq)?;
+        let design = wire_parts(&spec, &st.id, idx, &values, &params, phase, seq)?;
         let study: Arc<str> = Arc::from(st.id.as_str());
         let graph = job_graph(&spec);
         let last = graph.len().saturating_sub(1);
@@ -258,11 +256,15 @@ impl Scheduler {
                 &jobs::NewJob {
                     design_idx: idx,
                     node: n as i64,
-                    kind: super::live::kind_name(kind),
+                    kind,
                     stage: &serde_json::to_string(&node.stage)?,
                     parents: &serde_json::to_string(&node.parents)?,
                     is_last: n == last,
-                    state: if ready { "ready" } else { "waiting" },
+                    state: if ready {
+                        JobState::Ready
+                    } else {
+                        JobState::Waiting
+                    },
                 },
             )
             .await?;
@@ -343,10 +345,9 @@ pub(crate) fn wire_parts(
     idx: i64,
     values: &[f64],
     parameters: &BTreeMap<String, f64>,
-    phase: &str,
+    phase: DesignPhase,
     step_seq: i64,
 ) -> Result<Design, SchedError> {
-    let phase: DesignPhase = serde_json::from_value(serde_json::Value::String(phase.to_string()))?;
     let iteration = matches!(phase, DesignPhase::Optimization | DesignPhase::Restoration)
         .then_some(step_seq as u32);
     Ok(Design {
@@ -374,7 +375,7 @@ pub fn wire_design(spec: &StudySpec, d: &designs::DesignRow) -> Result<Design, S
         d.idx,
         &values,
         &params,
-        &d.phase,
+        d.phase,
         d.step_seq,
     )
 }

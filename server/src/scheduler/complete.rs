@@ -1,11 +1,11 @@
 //! Completions, group-committed: each is queued, and whoever takes the write lock
 //! next stores every queued completion in one transaction and answers each of them.
 
-use rotor_api::JobResult;
+use rotor_api::{JobResult, JobState};
 use std::collections::HashMap;
 use tracing::Instrument;
 
-use super::lease::{CompleteStatus, cancelled_refusal, check_body_id, parse_job_id, refused};
+use super::lease::{ReportStatus, cancelled_refusal, check_body_id, parse_job_id, refused};
 use super::live::{LeaseHold, LiveJob, Refusal};
 use super::state::Effects;
 use super::{SchedError, Scheduler, locked, now_ms};
@@ -19,7 +19,7 @@ pub(crate) struct PendingCompletion {
     result: JobResult,
     /// The output, as stored.
     output: String,
-    reply: tokio::sync::oneshot::Sender<Result<CompleteStatus, SchedError>>,
+    reply: tokio::sync::oneshot::Sender<Result<ReportStatus, SchedError>>,
 }
 
 impl Scheduler {
@@ -28,11 +28,7 @@ impl Scheduler {
     ///
     /// Group commit: the completion is queued, and whoever holds the write lock next
     /// stores every queued completion in one transaction and answers each of them.
-    pub async fn complete(
-        &self,
-        path_id: &str,
-        r: &JobResult,
-    ) -> Result<CompleteStatus, SchedError> {
+    pub async fn complete(&self, path_id: &str, r: &JobResult) -> Result<ReportStatus, SchedError> {
         check_body_id(path_id, &r.job_id)?;
         let id = parse_job_id(path_id)?;
         let output = serde_json::to_string(&r.output)?;
@@ -49,8 +45,8 @@ impl Scheduler {
     pub async fn complete_many(
         &self,
         results: Vec<JobResult>,
-    ) -> Vec<Result<CompleteStatus, SchedError>> {
-        let mut answers: Vec<Option<Result<CompleteStatus, SchedError>>> = Vec::new();
+    ) -> Vec<Result<ReportStatus, SchedError>> {
+        let mut answers: Vec<Option<Result<ReportStatus, SchedError>>> = Vec::new();
         let mut queued = Vec::with_capacity(results.len());
         for r in results {
             let parsed = parse_job_id(&r.job_id.0).and_then(|id| {
@@ -80,7 +76,7 @@ impl Scheduler {
     async fn store_results(
         &self,
         items: Vec<(i64, JobResult, String)>,
-    ) -> Vec<Result<CompleteStatus, SchedError>> {
+    ) -> Vec<Result<ReportStatus, SchedError>> {
         let lost = || Err(SchedError::Internal("completion lost".into()));
         let mut rxs = Vec::with_capacity(items.len());
         {
@@ -155,7 +151,7 @@ impl Scheduler {
             let a = match self.complete_together(one).await {
                 Ok((fx, mut answers)) => {
                     self.apply(fx);
-                    answers.pop().unwrap_or(Ok(CompleteStatus::Accepted))
+                    answers.pop().unwrap_or(Ok(ReportStatus::Accepted))
                 }
                 Err(e) => Err(e),
             };
@@ -169,7 +165,7 @@ impl Scheduler {
     async fn complete_together(
         &self,
         batch: &[PendingCompletion],
-    ) -> Result<(Effects, Vec<Result<CompleteStatus, SchedError>>), SchedError> {
+    ) -> Result<(Effects, Vec<Result<ReportStatus, SchedError>>), SchedError> {
         let mut tx = self.store.write().await?;
         let mut fx = Effects::default();
         let mut stored: HashMap<i64, String> = HashMap::new();
@@ -193,11 +189,11 @@ impl Scheduler {
         fx: &mut Effects,
         p: &PendingCompletion,
         stored: &mut HashMap<i64, String>,
-    ) -> Result<CompleteStatus, SchedError> {
+    ) -> Result<ReportStatus, SchedError> {
         let (id, r) = (p.id, &p.result);
         if let Some(lease) = stored.get(&id) {
             return if *lease == r.lease_id.0 {
-                Ok(CompleteStatus::AlreadyCompleted)
+                Ok(ReportStatus::AlreadyCompleted)
             } else {
                 Err(refused(Refusal::NotLive, id, &r.lease_id))
             };
@@ -206,10 +202,12 @@ impl Scheduler {
             Ok(j) => j,
             Err(Refusal::NotLive) => {
                 let row = self.settled_job(id, &p.result.job_id.0).await?;
-                if row.state == "done" && row.lease_id.as_deref() == Some(r.lease_id.0.as_str()) {
-                    return Ok(CompleteStatus::AlreadyCompleted);
+                if row.state == JobState::Done
+                    && row.lease_id.as_deref() == Some(r.lease_id.0.as_str())
+                {
+                    return Ok(ReportStatus::AlreadyCompleted);
                 }
-                if row.state == "cancelled" {
+                if row.state == JobState::Cancelled {
                     return Err(cancelled_refusal(id));
                 }
                 return Err(refused(Refusal::NotLive, id, &r.lease_id));
@@ -259,7 +257,7 @@ impl Scheduler {
         self.store_output(tx, fx, &job, &hold, r, now)
             .instrument(span)
             .await?;
-        Ok(CompleteStatus::Accepted)
+        Ok(ReportStatus::Accepted)
     }
 
     /// Stores an accepted output's consequences: for the design's last job, its

@@ -5,7 +5,8 @@
 //! durable.
 
 use rotor_api::{
-    Heartbeat, Job, JobFailure, JobId, JobInput, Lease, LeaseId, LeaseRenewal, LeaseRequest,
+    Heartbeat, Job, JobFailure, JobId, JobInput, JobState, Lease, LeaseId, LeaseRenewal,
+    LeaseRequest,
 };
 use std::time::{Duration, Instant};
 
@@ -14,19 +15,8 @@ use super::state::Effects;
 use super::{SchedError, Scheduler, locked, now_ms};
 use crate::store::{Conn, jobs};
 
-/// How a completion or failure report was taken.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum CompleteStatus {
-    /// Stored now.
-    Accepted,
-    /// The same lease had already completed the job; nothing changed.
-    AlreadyCompleted,
-    /// The job goes back to the queue for another attempt.
-    Requeued,
-    /// The job, and so its design, failed for good.
-    Failed,
-}
+/// How a completion or failure report was taken (the wire type).
+pub use rotor_api::views::ReportStatus;
 
 /// Leases taken but not yet handed out: dropped armed (an error, or the worker hung
 /// up while the inputs were read), every one goes back to its queue uncounted.
@@ -274,7 +264,7 @@ impl Scheduler {
             }),
             Err(Refusal::NotLive) => {
                 let row = self.settled_job(id, path_id).await?;
-                if row.state == "cancelled" {
+                if row.state == JobState::Cancelled {
                     return Err(cancelled_refusal(id));
                 }
                 Err(refused(Refusal::NotLive, id, &hb.lease_id))
@@ -285,7 +275,7 @@ impl Scheduler {
 
     /// A worker could not complete its job: retry it (if retryable and attempts
     /// remain) or fail the job and its design.
-    pub async fn fail(&self, path_id: &str, f: &JobFailure) -> Result<CompleteStatus, SchedError> {
+    pub async fn fail(&self, path_id: &str, f: &JobFailure) -> Result<ReportStatus, SchedError> {
         check_body_id(path_id, &f.job_id)?;
         let id = parse_job_id(path_id)?;
         let _w = self.write_lock.lock().await;
@@ -293,10 +283,12 @@ impl Scheduler {
             Ok(j) => j,
             Err(Refusal::NotLive) => {
                 let row = self.settled_job(id, path_id).await?;
-                if row.state == "failed" && row.lease_id.as_deref() == Some(f.lease_id.0.as_str()) {
-                    return Ok(CompleteStatus::Failed);
+                if row.state == JobState::Failed
+                    && row.lease_id.as_deref() == Some(f.lease_id.0.as_str())
+                {
+                    return Ok(ReportStatus::Failed);
                 }
-                if row.state == "cancelled" {
+                if row.state == JobState::Cancelled {
                     return Err(cancelled_refusal(id));
                 }
                 return Err(refused(Refusal::NotLive, id, &f.lease_id));
@@ -322,14 +314,14 @@ impl Scheduler {
         hold: &LeaseHold,
         reason: &str,
         retryable: bool,
-    ) -> Result<CompleteStatus, SchedError> {
+    ) -> Result<ReportStatus, SchedError> {
         let attempts = job.attempts + 1;
         if retryable && attempts < self.config.max_attempts as i64 {
             jobs::count_attempt(c, job.id, attempts, reason).await?;
             fx.ready.push((job.id, Some(attempts)));
             fx.count("retries", 1.0);
             tracing::info!(job = job.id, attempts, reason, "job requeued");
-            return Ok(CompleteStatus::Requeued);
+            return Ok(ReportStatus::Requeued);
         }
         let why = format!(
             "{} job {} failed after {attempts} attempt{}: {reason}",
@@ -355,7 +347,7 @@ impl Scheduler {
         fx.count("jobs_failed", 1.0);
         self.fail_design(c, fx, &job.study, job.design_idx, &why)
             .await?;
-        Ok(CompleteStatus::Failed)
+        Ok(ReportStatus::Failed)
     }
 
     /// Expires every overdue lease (the coordinator's clock decides).

@@ -11,7 +11,7 @@
 //! A lease takes this state's mutex only, never the database, so leasing does not
 //! queue behind writers.
 
-use rotor_api::{Design, JobKind, Stage};
+use rotor_api::{Design, JobKind, JobState, Stage};
 use std::collections::{BTreeSet, HashMap, VecDeque};
 use std::sync::Arc;
 
@@ -61,17 +61,7 @@ pub(crate) struct LiveJob {
 impl LiveJob {
     /// The stored name of the job's kind.
     pub fn kind_name(&self) -> &'static str {
-        kind_name(self.kind)
-    }
-}
-
-/// The stored name of a job kind.
-pub(crate) fn kind_name(kind: JobKind) -> &'static str {
-    match kind {
-        JobKind::Trim => "trim",
-        JobKind::Perturb => "perturb",
-        JobKind::Assemble => "assemble",
-        JobKind::External => "external",
+        self.kind.as_str()
     }
 }
 
@@ -340,10 +330,9 @@ impl Live {
 
     /// The state name and attempt count to show for job `id`, if it is leased or
     /// expiring (the database says `ready` for it).
-    pub fn shown(&self, id: i64) -> Option<(&'static str, i64)> {
+    pub fn shown(&self, id: i64) -> Option<(JobState, i64)> {
         self.jobs.get(&id).and_then(|j| match j.state {
-            LiveState::Leased(_) => Some(("leased", j.attempts + 1)),
-            LiveState::Expiring => Some(("leased", j.attempts + 1)),
+            LiveState::Leased(_) | LiveState::Expiring => Some((JobState::Leased, j.attempts + 1)),
             _ => None,
         })
     }

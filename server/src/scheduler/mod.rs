@@ -20,7 +20,7 @@ mod sweep_tests;
 #[cfg(test)]
 mod tests;
 
-use rotor_api::{StudyId, StudySpec};
+use rotor_api::{JobState, StudyId, StudyPhase, StudySpec, StudyState};
 use std::collections::{BTreeMap, HashMap};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Duration;
@@ -29,9 +29,9 @@ use tokio::sync::Notify;
 use crate::store::{self, Store, designs, jobs, studies};
 use crate::study_problem;
 use live::{Live, LiveDesign, LiveJob, LiveState};
-use state::{Effects, StudyState};
+use state::{Effects, OpenStudy};
 
-pub use lease::CompleteStatus;
+pub use lease::ReportStatus;
 
 /// Scheduler settings.
 #[derive(Debug, Clone)]
@@ -96,7 +96,7 @@ pub struct Scheduler {
     /// Ready queues and leases.
     live: Mutex<Live>,
     /// The optimizer's view of running studies (absent: read from the database).
-    cache: Mutex<HashMap<String, StudyState>>,
+    cache: Mutex<HashMap<String, OpenStudy>>,
     /// Counter increments not yet written to the database.
     unflushed: Mutex<BTreeMap<&'static str, f64>>,
     /// Completions waiting to be stored together.
@@ -184,10 +184,10 @@ impl Scheduler {
         .await?;
         let spec = Arc::new(spec);
         locked(&self.specs).insert(id.clone(), spec.clone());
-        let mut st = StudyState {
+        let mut st = OpenStudy {
             id: id.clone(),
-            state: "running".into(),
-            phase: "starting_set".into(),
+            state: StudyState::Running,
+            phase: StudyPhase::StartingSet,
             settled_through: -1,
             step_count: 0,
             spec,
@@ -201,7 +201,7 @@ impl Scheduler {
             &id,
             st.settled_through,
             st.step_count,
-            &st.phase,
+            st.phase,
             now,
         )
         .await?;
@@ -219,7 +219,7 @@ impl Scheduler {
         let Some(st) = studies::get(&mut tx, id).await? else {
             return Err(SchedError::NotFound(format!("no study with id {id:?}")));
         };
-        if st.state != "running" {
+        if st.state != StudyState::Running {
             return Err(SchedError::Conflict(format!(
                 "study {id} is {} and cannot be cancelled",
                 st.state
@@ -229,7 +229,16 @@ impl Scheduler {
         let mut fx = Effects::default();
         jobs::cancel_study(&mut tx, id).await?;
         designs::cancel_pending(&mut tx, id, now).await?;
-        studies::finish(&mut tx, id, "cancelled", Some("cancelled"), None, None, now).await?;
+        studies::finish(
+            &mut tx,
+            id,
+            StudyState::Cancelled,
+            Some("cancelled"),
+            None,
+            None,
+            now,
+        )
+        .await?;
         fx.drop_studies.push(id.to_string());
         tx.commit().await?;
         self.apply(fx);
@@ -266,9 +275,9 @@ impl Scheduler {
             let mut live_jobs = Vec::new();
             for j in &all {
                 let ps: Vec<i64> = serde_json::from_str(&j.parents)?;
-                let state = match j.state.as_str() {
-                    "ready" => LiveState::Ready,
-                    "waiting" => LiveState::Waiting,
+                let state = match j.state {
+                    JobState::Ready => LiveState::Ready,
+                    JobState::Waiting => LiveState::Waiting,
                     _ => continue,
                 };
                 live_jobs.push(LiveJob {
@@ -276,7 +285,7 @@ impl Scheduler {
                     study: study.clone(),
                     design_idx: idx,
                     node: j.node,
-                    kind: parse_kind(&j.kind)?,
+                    kind: j.kind,
                     stage: serde_json::from_str(&j.stage)?,
                     parents: ps,
                     is_last: j.is_last,
@@ -383,7 +392,7 @@ impl Scheduler {
     }
 
     /// State and attempts to show for job `id` when it is leased.
-    pub fn shown_job(&self, id: i64) -> Option<(&'static str, i64)> {
+    pub fn shown_job(&self, id: i64) -> Option<(JobState, i64)> {
         locked(&self.live).shown(id)
     }
 
@@ -414,7 +423,7 @@ impl Scheduler {
         {
             let mut cache = locked(&self.cache);
             for (id, st) in fx.studies {
-                if st.state == "running" {
+                if st.state == StudyState::Running {
                     cache.insert(id, st);
                 } else {
                     cache.remove(&id);
@@ -443,7 +452,7 @@ impl Scheduler {
         c: &mut store::Conn,
         fx: &mut Effects,
         id: &str,
-    ) -> Result<Option<StudyState>, SchedError> {
+    ) -> Result<Option<OpenStudy>, SchedError> {
         if let Some(st) = fx.studies.remove(id) {
             return Ok(Some(st));
         }
@@ -456,13 +465,6 @@ impl Scheduler {
         };
         let spec = self.spec_of(&row)?;
         let rows = designs::history(c, id).await?;
-        Ok(Some(StudyState::from_rows(&row, spec, &rows)?))
+        Ok(Some(OpenStudy::from_rows(&row, spec, &rows)?))
     }
-}
-
-/// A stored job kind.
-pub(crate) fn parse_kind(kind: &str) -> Result<rotor_api::JobKind, SchedError> {
-    Ok(serde_json::from_value(serde_json::Value::String(
-        kind.to_string(),
-    ))?)
 }

@@ -2,7 +2,7 @@
 //! it touches, and the changes to the in-memory dispatch state that take effect only
 //! once the transaction has committed.
 
-use rotor_api::StudySpec;
+use rotor_api::{DesignState, StudyPhase, StudySpec, StudyState};
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -17,11 +17,11 @@ use crate::store::{designs, studies};
 /// Every number in it was parsed back from the JSON text stored in the database, so
 /// a copy rebuilt from the database after a restart is bit for bit the same.
 #[derive(Debug, Clone)]
-pub(crate) struct StudyState {
+pub(crate) struct OpenStudy {
     pub id: String,
-    /// running, or ended (finished, failed, cancelled).
-    pub state: String,
-    pub phase: String,
+    /// Running, or how it ended.
+    pub state: StudyState,
+    pub phase: StudyPhase,
     pub settled_through: i64,
     pub step_count: i64,
     pub spec: Arc<StudySpec>,
@@ -30,7 +30,7 @@ pub(crate) struct StudyState {
     pub history: Vec<Evaluated>,
 }
 
-impl StudyState {
+impl OpenStudy {
     /// From the stored study and its designs.
     pub fn from_rows(
         st: &studies::StudyRow,
@@ -43,7 +43,7 @@ impl StudyState {
                 index: d.idx as u32,
                 variables: serde_json::from_str(&d.variables)?,
                 origin: serde_json::from_str::<Origin>(&d.origin)?,
-                outcome: if d.state == "pending" {
+                outcome: if d.state == DesignState::Pending {
                     Outcome::Pending
                 } else {
                     stored_outcome(d)?
@@ -52,8 +52,8 @@ impl StudyState {
         }
         Ok(Self {
             id: st.id.clone(),
-            state: st.state.clone(),
-            phase: st.phase.clone(),
+            state: st.state,
+            phase: st.phase,
             settled_through: st.settled_through,
             step_count: st.step_count,
             spec,
@@ -72,8 +72,8 @@ impl StudyState {
 
 /// The optimizer's view of a settled design, from its stored columns.
 pub(crate) fn stored_outcome(d: &designs::HistoryRow) -> Result<Outcome, SchedError> {
-    match d.state.as_str() {
-        "evaluated" => Ok(Outcome::Ok {
+    match d.state {
+        DesignState::Evaluated => Ok(Outcome::Ok {
             objective: d
                 .objective
                 .ok_or_else(|| SchedError::Internal("evaluated design without objective".into()))?,
@@ -81,10 +81,10 @@ pub(crate) fn stored_outcome(d: &designs::HistoryRow) -> Result<Outcome, SchedEr
             restoration_objective: d.restoration_objective,
             needs_restoration: d.needs_restoration.unwrap_or(false),
         }),
-        "failed" => Ok(Outcome::Failed {
+        DesignState::Failed => Ok(Outcome::Failed {
             reason: d.failure.clone().unwrap_or_default(),
         }),
-        other => Ok(Outcome::Failed {
+        other @ (DesignState::Pending | DesignState::Cancelled) => Ok(Outcome::Failed {
             reason: format!("design {other}"),
         }),
     }
@@ -105,7 +105,7 @@ pub(crate) struct Effects {
     /// Studies that ended.
     pub drop_studies: Vec<String>,
     /// The studies this transaction touched, as they will be after it.
-    pub studies: HashMap<String, StudyState>,
+    pub studies: HashMap<String, OpenStudy>,
     /// Counter increments.
     pub counters: Vec<(&'static str, f64)>,
     /// Studies pinned to an analysis build by their first stored result.

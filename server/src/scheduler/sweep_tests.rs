@@ -73,12 +73,23 @@ async fn a_sweep_runs_every_design_and_goes_on_past_a_failure() {
     }
     let mut c = sched.store().read().await.unwrap();
     let st = studies::get(&mut c, &study).await.unwrap().unwrap();
-    assert_eq!(st.state, "finished");
+    assert_eq!(st.state, rotor_api::StudyState::Finished);
     assert_eq!(st.finish_reason.as_deref(), Some("sweep_complete"));
     let rows = designs::list(&mut c, &study).await.unwrap();
-    let states: Vec<&str> = rows.iter().map(|d| d.state.as_str()).collect();
-    assert_eq!(states, ["evaluated", "failed", "evaluated"]);
-    assert!(rows.iter().all(|d| d.phase == "sweep"));
+    let states: Vec<DesignState> = rows.iter().map(|d| d.state).collect();
+    use rotor_api::DesignState;
+    assert_eq!(
+        states,
+        [
+            DesignState::Evaluated,
+            DesignState::Failed,
+            DesignState::Evaluated
+        ]
+    );
+    assert!(
+        rows.iter()
+            .all(|d| d.phase == rotor_api::DesignPhase::Sweep)
+    );
     assert_eq!(
         rows[2].parameters.as_deref(),
         Some(r#"{"aircraft.tail.area_ratio":0.07}"#)

@@ -4,11 +4,11 @@
 use rotor_api::study::{
     AnalysisChoice, Bounds, DesignVariable, ExternalAnalysis, StartingSet, VariableTarget,
 };
-use rotor_api::{JobResult, Lease, LeaseRequest, StudySpec};
+use rotor_api::{DesignState, JobResult, Lease, LeaseRequest, StudySpec};
 use std::collections::BTreeMap;
 use std::time::Duration;
 
-use super::{CompleteStatus, SchedError, Scheduler, SchedulerConfig, locked};
+use super::{ReportStatus, SchedError, Scheduler, SchedulerConfig, locked};
 use crate::store::{Store, designs};
 
 /// Case 1's file with an external two-variable analysis and four given designs.
@@ -105,9 +105,9 @@ async fn completions_queued_behind_the_lock_are_stored_together() {
         answers.push(h.await.unwrap());
     }
     assert!(locked(&sched.completions).is_empty());
-    let status = |a: &Result<CompleteStatus, SchedError>| a.as_ref().ok().copied();
+    let status = |a: &Result<ReportStatus, SchedError>| a.as_ref().ok().copied();
     for a in &answers[1..4] {
-        assert_eq!(status(a), Some(CompleteStatus::Accepted), "{a:?}");
+        assert_eq!(status(a), Some(ReportStatus::Accepted), "{a:?}");
     }
     // The repeated completion of job 0 (in the same batch, either order).
     let mut first_job = [status(&answers[0]), status(&answers[4])];
@@ -115,8 +115,8 @@ async fn completions_queued_behind_the_lock_are_stored_together() {
     assert_eq!(
         first_job,
         [
-            Some(CompleteStatus::Accepted),
-            Some(CompleteStatus::AlreadyCompleted)
+            Some(ReportStatus::Accepted),
+            Some(ReportStatus::AlreadyCompleted)
         ]
     );
     assert!(
@@ -127,13 +127,17 @@ async fn completions_queued_behind_the_lock_are_stored_together() {
 
     let mut c = sched.store().read().await.unwrap();
     let counts = designs::counts(&mut c, &study).await.unwrap();
-    let n = |s: &str| counts.iter().find(|(k, _)| k == s).map_or(0, |(_, n)| *n);
-    assert_eq!(n("evaluated"), 4);
-    assert_eq!(n("pending"), 1, "the optimizer proposed design 4");
+    let n = |s: DesignState| counts.iter().find(|(k, _)| *k == s).map_or(0, |(_, n)| *n);
+    assert_eq!(n(DesignState::Evaluated), 4);
+    assert_eq!(
+        n(DesignState::Pending),
+        1,
+        "the optimizer proposed design 4"
+    );
     // After the commit, a repeat is recognized from the stored row.
     let again = result(&leases[2].0, &leases[2].1, None);
     assert_eq!(
         sched.complete(&again.job_id.0, &again).await.unwrap(),
-        CompleteStatus::AlreadyCompleted
+        ReportStatus::AlreadyCompleted
     );
 }

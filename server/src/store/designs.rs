@@ -1,6 +1,7 @@
 //! The `designs` table.
 
 use super::{Conn, StoreError};
+use rotor_api::{DesignPhase, DesignState};
 use sqlx::FromRow;
 
 /// One row of `designs`.
@@ -10,10 +11,13 @@ pub struct DesignRow {
     pub idx: i64,
     pub variables: String,
     pub origin: String,
-    pub phase: String,
+    /// Decoded from its stored name; an unknown name is a column decode error.
+    #[sqlx(try_from = "String")]
+    pub phase: DesignPhase,
     pub step_seq: i64,
     pub report: String,
-    pub state: String,
+    #[sqlx(try_from = "String")]
+    pub state: DesignState,
     pub evaluation: Option<String>,
     pub constraints: Option<String>,
     pub feasible: Option<bool>,
@@ -29,7 +33,8 @@ pub struct DesignRow {
 #[derive(Debug, Clone, FromRow)]
 pub struct HistoryRow {
     pub idx: i64,
-    pub state: String,
+    #[sqlx(try_from = "String")]
+    pub state: DesignState,
     pub variables: String,
     pub origin: String,
     pub objective: Option<f64>,
@@ -55,7 +60,7 @@ pub struct NewDesign<'a> {
     pub idx: i64,
     pub variables: &'a str,
     pub origin: &'a str,
-    pub phase: &'a str,
+    pub phase: DesignPhase,
     pub step_seq: i64,
     pub report: &'a str,
     /// A sweep design's study-file parameters, JSON object (None: none).
@@ -77,7 +82,7 @@ pub async fn insert(
     .bind(d.idx)
     .bind(d.variables)
     .bind(d.origin)
-    .bind(d.phase)
+    .bind(d.phase.as_str())
     .bind(d.step_seq)
     .bind(d.report)
     .bind(now_ms)
@@ -186,13 +191,14 @@ pub async fn cancel_pending(c: &mut Conn, study_id: &str, now_ms: i64) -> Result
 }
 
 /// Counts of a study's designs by state.
-pub async fn counts(c: &mut Conn, study_id: &str) -> Result<Vec<(String, i64)>, StoreError> {
-    sqlx::query_as(
+pub async fn counts(c: &mut Conn, study_id: &str) -> Result<Vec<(DesignState, i64)>, StoreError> {
+    let rows: Vec<(String, i64)> = sqlx::query_as(
         "SELECT state, COUNT(*) FROM designs WHERE study_id = ?1 GROUP BY state ORDER BY state",
     )
     .bind(study_id)
     .fetch_all(c)
-    .await
+    .await?;
+    super::named_counts(rows)
 }
 
 /// The best feasible design: lowest objective, lowest index on ties.

@@ -1,6 +1,7 @@
 //! The `jobs` table: one row per node of each design's job graph.
 
 use super::{Conn, StoreError};
+use rotor_api::{JobKind, JobState};
 use sqlx::FromRow;
 
 /// One row of `jobs`.
@@ -10,11 +11,14 @@ pub struct JobRow {
     pub study_id: String,
     pub design_idx: i64,
     pub node: i64,
-    pub kind: String,
+    #[sqlx(try_from = "String")]
+    pub kind: JobKind,
     pub stage: String,
     pub parents: String,
     pub is_last: bool,
-    pub state: String,
+    /// Decoded from its stored name; an unknown name is a column decode error.
+    #[sqlx(try_from = "String")]
+    pub state: JobState,
     pub attempts: i64,
     pub lease_id: Option<String>,
     pub worker_id: Option<String>,
@@ -31,12 +35,12 @@ pub struct JobRow {
 pub struct NewJob<'a> {
     pub design_idx: i64,
     pub node: i64,
-    pub kind: &'a str,
+    pub kind: JobKind,
     pub stage: &'a str,
     pub parents: &'a str,
     pub is_last: bool,
-    /// `ready` for nodes without parents, else `waiting`.
-    pub state: &'a str,
+    /// `Ready` for nodes without parents, else `Waiting`.
+    pub state: JobState,
 }
 
 /// Inserts a job; returns its id.
@@ -48,11 +52,11 @@ pub async fn insert(c: &mut Conn, study_id: &str, j: &NewJob<'_>) -> Result<i64,
     .bind(study_id)
     .bind(j.design_idx)
     .bind(j.node)
-    .bind(j.kind)
+    .bind(j.kind.as_str())
     .bind(j.stage)
     .bind(j.parents)
     .bind(j.is_last)
-    .bind(j.state)
+    .bind(j.state.as_str())
     .fetch_one(c)
     .await
 }
@@ -235,14 +239,15 @@ pub async fn cancel_study(c: &mut Conn, study_id: &str) -> Result<(), StoreError
 pub async fn counts(
     c: &mut Conn,
     study_id: Option<&str>,
-) -> Result<Vec<(String, i64)>, StoreError> {
-    sqlx::query_as(
+) -> Result<Vec<(JobState, i64)>, StoreError> {
+    let rows: Vec<(String, i64)> = sqlx::query_as(
         "SELECT state, COUNT(*) FROM jobs WHERE (?1 IS NULL OR study_id = ?1) \
          GROUP BY state ORDER BY state",
     )
     .bind(study_id)
     .fetch_all(c)
-    .await
+    .await?;
+    super::named_counts(rows)
 }
 
 /// The analysis build each study's stored outputs came from (the pins a restart

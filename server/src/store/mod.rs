@@ -20,6 +20,24 @@ pub type Conn = sqlx::SqliteConnection;
 /// Store errors: the database itself failed.
 pub type StoreError = sqlx::Error;
 
+/// Counts by stored name (`SELECT state, COUNT(*) ...`) as counts by typed name;
+/// an unknown stored name is a decode error naming it.
+fn named_counts<T>(rows: Vec<(String, i64)>) -> Result<Vec<(T, i64)>, StoreError>
+where
+    T: std::str::FromStr<Err = rotor_api::UnknownName>,
+{
+    rows.into_iter()
+        .map(|(name, n)| {
+            name.parse()
+                .map(|v| (v, n))
+                .map_err(|e| sqlx::Error::ColumnDecode {
+                    index: "state".into(),
+                    source: Box::new(e),
+                })
+        })
+        .collect()
+}
+
 /// The SQLite file: one writer connection (SQLite has a single writer anyway, so
 /// queuing in the pool beats SQLITE_BUSY) and a few readers.
 #[derive(Clone)]

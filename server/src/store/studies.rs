@@ -1,6 +1,7 @@
 //! The `studies` table.
 
 use super::{Conn, StoreError};
+use rotor_api::{StudyPhase, StudyState};
 use sqlx::FromRow;
 
 /// One row of `studies`.
@@ -11,8 +12,11 @@ pub struct StudyRow {
     pub name: String,
     pub spec: String,
     pub problem: String,
-    pub state: String,
-    pub phase: String,
+    /// Decoded from its stored name; an unknown name is a column decode error.
+    #[sqlx(try_from = "String")]
+    pub state: StudyState,
+    #[sqlx(try_from = "String")]
+    pub phase: StudyPhase,
     pub settled_through: i64,
     pub step_count: i64,
     pub finish_reason: Option<String>,
@@ -80,7 +84,7 @@ pub async fn set_progress(
     id: &str,
     settled_through: i64,
     step_count: i64,
-    phase: &str,
+    phase: StudyPhase,
     now_ms: i64,
 ) -> Result<(), StoreError> {
     sqlx::query(
@@ -90,7 +94,7 @@ pub async fn set_progress(
     .bind(id)
     .bind(settled_through)
     .bind(step_count)
-    .bind(phase)
+    .bind(phase.as_str())
     .bind(now_ms)
     .execute(c)
     .await?;
@@ -102,7 +106,7 @@ pub async fn set_progress(
 pub async fn finish(
     c: &mut Conn,
     id: &str,
-    state: &str,
+    state: StudyState,
     finish_reason: Option<&str>,
     error: Option<&str>,
     best: Option<&str>,
@@ -113,7 +117,7 @@ pub async fn finish(
          best = ?5, updated_ms = ?6 WHERE id = ?1",
     )
     .bind(id)
-    .bind(state)
+    .bind(state.as_str())
     .bind(finish_reason)
     .bind(error)
     .bind(best)

@@ -10,7 +10,8 @@
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 use rotor_api::StudySpec;
-use rotor_api::client::{Client, StudyStatus};
+use rotor_api::client::Client;
+use rotor_api::views::StudySummary;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::atomic::AtomicBool;
@@ -198,9 +199,9 @@ fn run(a: RunArgs) -> anyhow::Result<i32> {
 }
 
 /// The newest unfinished study in the database whose spec equals `spec`.
-fn resumable(client: &Client, spec: &StudySpec) -> anyhow::Result<Option<StudyStatus>> {
+fn resumable(client: &Client, spec: &StudySpec) -> anyhow::Result<Option<StudySummary>> {
     let want = serde_json::to_value(spec)?;
-    let studies: Vec<StudyStatus> = client
+    let studies: Vec<StudySummary> = client
         .get_json("/v1/studies")
         .map_err(|e| anyhow::anyhow!("listing the studies: {e}"))?;
     for s in studies.into_iter().rev().filter(|s| !s.is_over()) {

@@ -8,7 +8,8 @@
 
 use plotters::prelude::*;
 use rotor_api::StudySpec;
-use rotor_api::client::{Client, DesignRecord, StudyStatus};
+use rotor_api::client::Client;
+use rotor_api::views::{DesignView, StudySummary};
 use std::path::{Path, PathBuf};
 
 use crate::local::Source;
@@ -41,12 +42,12 @@ pub fn plot(a: PlotArgs) -> anyhow::Result<()> {
 struct Point {
     index: f64,
     feasible: bool,
-    design: DesignRecord,
+    design: DesignView,
     diagnostics: serde_json::Value,
 }
 
 fn plot_study(client: &Client, study: Option<&str>, out: &Path) -> anyhow::Result<()> {
-    let studies: Vec<StudyStatus> = client
+    let studies: Vec<StudySummary> = client
         .get_json("/v1/studies")
         .map_err(|e| anyhow::anyhow!("listing the studies: {e}"))?;
     let id = match study {
@@ -221,7 +222,7 @@ fn plot_study(client: &Client, study: Option<&str>, out: &Path) -> anyhow::Resul
             poles(p, &title("flight-mechanics poles (Fig. 8)"), &points)
         })?;
     }
-    let records: Vec<&DesignRecord> = points.iter().map(|q| &q.design).collect();
+    let records: Vec<&DesignView> = points.iter().map(|q| &q.design).collect();
     written.extend(crate::plot_sweep::figures(&spec, &records, out)?);
     for w in &written {
         println!("{}", w.display());

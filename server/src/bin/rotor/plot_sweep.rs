@@ -5,7 +5,7 @@
 
 use plotters::prelude::*;
 use rotor_api::StudySpec;
-use rotor_api::client::DesignRecord;
+use rotor_api::views::DesignView;
 use std::path::{Path, PathBuf};
 
 use crate::plot::{COLORS, range};
@@ -27,7 +27,7 @@ pub fn file_name(name: &str) -> String {
 
 /// The value of sweep parameter `name` in design `d` (a design variable or a
 /// study-file parameter).
-fn value_of(d: &DesignRecord, name: &str) -> Option<f64> {
+fn value_of(d: &DesignView, name: &str) -> Option<f64> {
     d.variables
         .get(name)
         .or_else(|| d.parameters.get(name))
@@ -37,7 +37,7 @@ fn value_of(d: &DesignRecord, name: &str) -> Option<f64> {
 /// Writes one figure per sweep parameter into `out`; returns their paths.
 pub fn figures(
     spec: &StudySpec,
-    designs: &[&DesignRecord],
+    designs: &[&DesignView],
     out: &Path,
 ) -> anyhow::Result<Vec<PathBuf>> {
     let Some(sweep) = &spec.sweep else {
@@ -55,11 +55,7 @@ pub fn figures(
 /// (parameter value, y, feasible) of every design with both.
 type Series = Vec<(f64, f64, bool)>;
 
-fn series(
-    designs: &[&DesignRecord],
-    name: &str,
-    y: impl Fn(&DesignRecord) -> Option<f64>,
-) -> Series {
+fn series(designs: &[&DesignView], name: &str, y: impl Fn(&DesignView) -> Option<f64>) -> Series {
     designs
         .iter()
         .filter_map(|d| {
@@ -74,7 +70,7 @@ fn figure(
     path: &Path,
     spec: &StudySpec,
     name: &str,
-    designs: &[&DesignRecord],
+    designs: &[&DesignView],
 ) -> anyhow::Result<()> {
     let objective = series(designs, name, |d| d.objective);
     let cnames: Vec<String> = designs

@@ -5,7 +5,8 @@
 
 use anyhow::Context;
 use rotor_api::StudySpec;
-use rotor_api::client::{Client, DesignRecord, StudyStatus};
+use rotor_api::client::Client;
+use rotor_api::views::{DesignView, StudySummary};
 
 use crate::local::Source;
 use crate::table::print_table;
@@ -30,7 +31,7 @@ pub fn show(a: ShowArgs) -> anyhow::Result<()> {
 }
 
 fn print(a: &ShowArgs, client: &Client, source: &str) -> anyhow::Result<()> {
-    let studies: Vec<StudyStatus> = client
+    let studies: Vec<StudySummary> = client
         .get_json("/v1/studies")
         .map_err(|e| anyhow::anyhow!("listing the studies: {e}"))?;
     let Some(newest) = studies.last() else {
@@ -76,7 +77,7 @@ fn print(a: &ShowArgs, client: &Client, source: &str) -> anyhow::Result<()> {
     }
     let spec: StudySpec =
         serde_json::from_value(v["spec"].clone()).context("the stored spec does not parse")?;
-    let designs: Vec<DesignRecord> =
+    let designs: Vec<DesignView> =
         serde_json::from_value(v["designs"].clone()).context("the stored designs do not parse")?;
     println!("\nstudy {id} ({}):", spec.name);
     print_table(&spec, &designs);

@@ -1,13 +1,13 @@
 //! The table of designs that `rotor run` and `rotor show` print.
 
 use rotor_api::StudySpec;
-use rotor_api::client::DesignRecord;
 use rotor_api::study::is_parameter_path;
+use rotor_api::views::DesignView;
 
 /// One line per design: index, phase, state, feasibility, objective, the design
 /// variables (and a sweep's study-file parameters) and the largest constraint with
 /// its name.
-pub fn print_table(spec: &StudySpec, designs: &[DesignRecord]) {
+pub fn print_table(spec: &StudySpec, designs: &[DesignView]) {
     let names: Vec<&str> = spec
         .design_variables
         .iter()

@@ -92,11 +92,13 @@ pub fn watch(
         }
         println!("{footer}");
     }
-    Ok(Watched::Over(if status.state == "finished" {
-        0
-    } else {
-        1
-    }))
+    Ok(Watched::Over(
+        if status.state == rotor_api::StudyState::Finished {
+            0
+        } else {
+            1
+        },
+    ))
 }
 
 /// A flag set by Ctrl-C (SIGINT), from a small signal thread of its own.
