@@ -7,6 +7,7 @@ use crate::jobs::StudyId;
 
 /// Design k of a study: a value for every design variable.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Design {
     /// The study the design belongs to.
@@ -60,6 +61,7 @@ crate::states::names!(DesignPhase, "design phase", {
 
 /// One named behaviour constraint value, feasible when ≤ 0.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ConstraintValue {
     /// Name, e.g. `zeta_2`, `root_torsion`, `t_f` (see
@@ -72,6 +74,7 @@ pub struct ConstraintValue {
 
 /// The outcome of analysing one design.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Evaluation {
     /// Objective to minimize; for the built-in analysis ζ_P, the real part of the

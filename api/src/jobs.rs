@@ -12,6 +12,7 @@ macro_rules! id_type {
     ($(#[$doc:meta])* $name:ident) => {
         $(#[$doc])*
         #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+        #[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
         #[serde(transparent)]
         pub struct $name(pub String);
 
@@ -76,6 +77,7 @@ crate::states::names!(JobKind, "job kind", {
 
 /// A unit of work handed to a worker.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Job {
     /// The job's id.
@@ -101,6 +103,7 @@ pub const MAX_JOBS_PER_LEASE: u32 = 64;
 /// Without `max_jobs` the answer is one [`Lease`]; with it, a [`LeaseBatch`] of one
 /// to `max_jobs` leases (each its own lease, expiring and refused independently).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct LeaseRequest {
     /// Who asks.
@@ -126,14 +129,28 @@ pub const UNVERSIONED_ANALYSIS: &str = "unversioned";
 /// The answer to a [`LeaseRequest`] with `max_jobs`: the jobs ready now (at least
 /// one; the coordinator waits for the first only, never to fill the batch).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct LeaseBatch {
     /// One lease per job.
     pub leases: Vec<Lease>,
 }
 
+/// The answer to a [`LeaseRequest`] that got jobs: a [`Lease`] without `max_jobs`,
+/// a [`LeaseBatch`] with it (serialized as the one or the other, untagged).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
+#[serde(untagged)]
+pub enum LeaseAnswer {
+    /// Up to `max_jobs` leases.
+    Batch(LeaseBatch),
+    /// One lease.
+    One(Lease),
+}
+
 /// A job leased to one worker until `expires_at_ms`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Lease {
     /// The lease's id; every later message about the job names it.
@@ -148,6 +165,7 @@ pub struct Lease {
 
 /// A worker's sign of life for a lease.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Heartbeat {
     /// The lease being extended.
@@ -158,6 +176,7 @@ pub struct Heartbeat {
 
 /// The coordinator's answer to a heartbeat: the lease's new expiry.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct LeaseRenewal {
     /// The lease extended.
@@ -170,6 +189,7 @@ pub struct LeaseRenewal {
 
 /// A finished job's output.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct JobResult {
     /// The lease under which the job ran.
@@ -185,6 +205,7 @@ pub struct JobResult {
 
 /// A job that could not be completed.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct JobFailure {
     /// The lease under which the job ran.
@@ -210,6 +231,7 @@ pub const MAX_RESULTS_PER_BATCH: usize = 64;
 /// `POST /v1/jobs/{id}/complete` would judge it; a refused one changes nothing and
 /// does not stop the others.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct CompletionBatch {
     /// 1 to [`MAX_RESULTS_PER_BATCH`] results.
@@ -218,6 +240,7 @@ pub struct CompletionBatch {
 
 /// How one result of a [`CompletionBatch`] was taken.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum CompletionStatus {
     /// Stored now.
@@ -242,6 +265,7 @@ impl CompletionStatus {
 
 /// The answer about one result of a [`CompletionBatch`].
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct CompletionItem {
     /// The job the result was for.
@@ -255,6 +279,7 @@ pub struct CompletionItem {
 
 /// The answer to a [`CompletionBatch`]: one item per result, in the request's order.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct CompletionAnswer {
     /// One per result of the batch, same order.

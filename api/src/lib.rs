@@ -15,8 +15,9 @@ pub use design::{ConstraintValue, Design, DesignPhase, Evaluation};
 pub use error::{ErrorBody, ErrorDetail, SpecError};
 pub use jobs::{
     CompletionAnswer, CompletionBatch, CompletionItem, CompletionStatus, Heartbeat, Job,
-    JobFailure, JobId, JobKind, JobResult, Lease, LeaseBatch, LeaseId, LeaseRenewal, LeaseRequest,
-    MAX_JOBS_PER_LEASE, MAX_RESULTS_PER_BATCH, StudyId, UNVERSIONED_ANALYSIS, WorkerId,
+    JobFailure, JobId, JobKind, JobResult, Lease, LeaseAnswer, LeaseBatch, LeaseId, LeaseRenewal,
+    LeaseRequest, MAX_JOBS_PER_LEASE, MAX_RESULTS_PER_BATCH, StudyId, UNVERSIONED_ANALYSIS,
+    WorkerId,
 };
 pub use recipe::{JobInput, PERTURBATIONS, Stage, StageNode, job_graph};
 pub use states::{DesignState, JobState, StudyPhase, StudyState, UnknownName};

@@ -18,6 +18,7 @@ pub const PERTURBATIONS: u32 = 10;
 
 /// One stage of a design's evaluation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(tag = "stage", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Stage {
     /// Trim, periodic response, Floquet stability and root loads.
@@ -46,6 +47,7 @@ impl Stage {
 /// A node of the job graph: a stage and the positions (in the same graph) of the
 /// nodes whose outputs are its input, in order.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 pub struct StageNode {
     /// The stage.
     pub stage: Stage,
@@ -86,6 +88,7 @@ pub fn job_graph(spec: &StudySpec) -> Vec<StageNode> {
 /// The `input` of every job: the study, the design, the stage and the parents'
 /// outputs in the order the graph lists them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct JobInput {
     /// The whole study (the worker needs its rotor, aircraft, numerics, constraints).

@@ -13,6 +13,7 @@ use std::collections::BTreeMap;
 use crate::design::DesignPhase;
 use crate::jobs::JobKind;
 use crate::states::{DesignState, JobState, StudyPhase, StudyState};
+use crate::study::StudySpec;
 
 /// A study's state at a glance (`GET /v1/studies/{id}`, and each item of
 /// `GET /v1/studies`).
@@ -201,6 +202,20 @@ pub struct ProposedView {
     /// The optimizer's notes.
     #[cfg_attr(feature = "schema", schema(value_type = Vec<String>))]
     pub notes: Value,
+}
+
+/// `GET /v1/studies/{id}/export?format=json`: the study, its spec and its designs.
+///
+/// The fields are in alphabetical order, the order the coordinator sends them in.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
+pub struct ExportView {
+    /// Every design, by index.
+    pub designs: Vec<DesignView>,
+    /// The study's specification.
+    pub spec: StudySpec,
+    /// The study's summary.
+    pub study: StudySummary,
 }
 
 /// How the coordinator took a completion or a failure report.

@@ -8,6 +8,7 @@ use crate::error::SpecError;
 /// The helicopter: weight, pitch inertia, centre of mass, tail, fuselage drag and the
 /// dimensional scales (R, ΩR, ρ) that turn nondimensional results into seconds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct AircraftSpec {
     /// C_W = W/(ρ A (ΩR)²), weight coefficient (nondimensional). Trim at 1 g sets
@@ -50,6 +51,7 @@ pub const MAX_POLYNOMIAL_COEFFICIENTS: usize = 6;
 /// dynamic pressure q = ½ρV² of the CG's airspeed. No rotor downwash reaches
 /// the fuselage in this model.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct FuselageSpec {
     /// L_f/(q A): lift normal to the relative wind, up for positive values (A is
@@ -66,6 +68,7 @@ pub struct FuselageSpec {
 
 /// Horizontal tailplane.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct TailSpec {
     /// a_t, tail lift-curve slope (1/rad). Paper: 4.5. Used with `area`; inside
@@ -114,6 +117,7 @@ impl TailSpec {
 
 /// The flight condition: straight level 1 g flight.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct FlightSpec {
     /// μ = V/(ΩR), advance ratio (0 to 0.5). Paper: 0.3.

@@ -11,6 +11,7 @@ use crate::error::SpecError;
 /// Which behaviour constraints g ≤ 0 the study imposes, and their limits.
 /// The default is the paper's nine constraints.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct ConstraintsSpec {
     /// Eq. 5: ζ_k ≤ 0 for each of the six modes' characteristic exponents (real part,
@@ -60,6 +61,7 @@ impl Default for ConstraintsSpec {
 
 /// How T_F (Eq. 8) is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum TfMethod {
     /// The paper's short-period approximation, Eqs. 9-12.
@@ -72,6 +74,7 @@ pub enum TfMethod {
 /// A linear constraint Σ_j c_j D_j ≤ upper, e.g. keeping the centre of mass ahead
 /// of the aerodynamic centre (x_A − x_I ≤ 0).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct LinearConstraint {
     /// Unique name, reported with the constraint values.
@@ -86,6 +89,7 @@ pub struct LinearConstraint {
 ///
 /// In TOML: `analysis = "builtin"` or `[analysis.external]`.
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum AnalysisChoice {
     /// The built-in aeroelastic and flight-mechanics analysis.
@@ -97,6 +101,7 @@ pub enum AnalysisChoice {
 
 /// An external analysis command.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ExternalAnalysis {
     /// The command's name in the worker's configuration (not a shell command line).

@@ -34,11 +34,15 @@ use crate::error::SpecError;
 
 /// A complete, valid design study.
 ///
+/// On input the design variables, constraints, analysis, numerics and optimizer
+/// settings may be left out (their defaults apply).
+///
 /// Built by [`StudySpec::from_toml_str`], [`StudySpec::from_json_str`] or serde
 /// (`Deserialize` reads the unchecked shape, then validates). Fields are public for
 /// reading; code that builds or edits a spec by hand should call
 /// [`StudySpec::validate`] before using it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(try_from = "RawStudySpec")]
 pub struct StudySpec {
     /// Short human name of the study (1 to 200 characters).
@@ -53,14 +57,19 @@ pub struct StudySpec {
     /// The flight condition.
     pub flight: FlightSpec,
     /// The design variables D_1..D_N, in this order everywhere.
+    #[cfg_attr(feature = "schema", schema(required = false))]
     pub design_variables: Vec<DesignVariable>,
     /// The behaviour constraints.
+    #[cfg_attr(feature = "schema", schema(required = false))]
     pub constraints: ConstraintsSpec,
     /// Built-in or external analysis.
+    #[cfg_attr(feature = "schema", schema(required = false))]
     pub analysis: AnalysisChoice,
     /// Numerical settings of the analysis.
+    #[cfg_attr(feature = "schema", schema(required = false))]
     pub numerics: NumericsSpec,
     /// Optimizer settings (not used by a sweep).
+    #[cfg_attr(feature = "schema", schema(required = false))]
     pub optimizer: OptimizerSpec,
     /// The designs given up front: when present the study is a sweep and the
     /// optimizer is not used.

@@ -8,6 +8,7 @@ use crate::error::SpecError;
 
 /// Discretization and solver settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct NumericsSpec {
     /// Beam finite elements along the span (2 to 50). Default 10.
@@ -47,6 +48,7 @@ impl Default for NumericsSpec {
 
 /// Half-steps ±Δ of the central differences, one per perturbed trim variable.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct FiniteDifferenceSteps {
     /// Δu/(ΩR), forward velocity. Default 0.005.

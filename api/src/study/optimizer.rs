@@ -11,6 +11,7 @@ use crate::error::SpecError;
 
 /// How the sequence of approximate problems is run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct OptimizerSpec {
     /// Analyses allowed in the whole study, starting set included (2 to 10000).
@@ -55,6 +56,7 @@ impl Default for OptimizerSpec {
 /// ±`relative` × max(|D_j|, scale_j) from the current design. `schedule` changes
 /// them from a given design on (the paper's case 2 did so by hand).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct MoveLimits {
     /// Fraction, more than 0 and at most 1. Default 0.2 (the paper's ±20 %).
@@ -79,6 +81,7 @@ impl Default for MoveLimits {
 
 /// Move limits in force from design `from_design` on (replacing the earlier ones).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct MoveLimitStage {
     /// Index of the first design proposed under these limits (≥ 1).
@@ -95,6 +98,7 @@ pub struct MoveLimitStage {
 /// In TOML: `[optimizer.starting_set.generated]` or
 /// `[[optimizer.starting_set.given]]` (one table per design, variable = value).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum StartingSet {
     /// The user's designs: at least N + 1, each giving every design variable by name.
@@ -112,6 +116,7 @@ impl Default for StartingSet {
 
 /// Settings of the starting-set algorithm.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct GeneratedStart {
     /// δ_k of Eq. 13 as a fraction of the design variable (or of its scale where
@@ -133,6 +138,7 @@ impl Default for GeneratedStart {
 
 /// The restoration phase of the paper's case 1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields, default)]
 pub struct Restoration {
     /// Whether restoration may run. Default on.

@@ -8,6 +8,7 @@ use crate::error::SpecError;
 /// The main rotor. Hingeless, straight blade: no pretwist, precone, droop or root
 /// offset (the paper's configuration).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct RotorSpec {
     /// N_b, number of blades (2 to 12).
@@ -57,6 +58,7 @@ fn default_pitch_rate_moment() -> f64 {
 ///
 /// In TOML: `[rotor.sections.tuned]` or `[rotor.sections.distribution]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum SectionProperties {
     /// Uniform blade whose EI_flap, EI_lag and GJ the worker solves for so that, with
@@ -69,6 +71,7 @@ pub enum SectionProperties {
 /// Target frequencies (per rev, rotating, coupled, at zero offsets) and the section
 /// data that the tuning does not solve for. The blade is uniform along the span.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct TunedSections {
     /// ω_F1/Ω, first flap frequency at x_I = x_A = 0 (per rev). Paper: 1.12.
@@ -105,6 +108,7 @@ fn default_k_m2() -> f64 {
 
 /// Spanwise distributions: one value per station for each property.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct SectionDistribution {
     /// r/R, strictly increasing, first 0 and last 1.

@@ -19,6 +19,7 @@ pub const MAX_SWEEP_DESIGNS: usize = 1000;
 
 /// `[sweep]`: the designs of a study that is not optimized.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct SweepSpec {
     /// How the designs are formed from the parameters.
@@ -35,6 +36,7 @@ pub struct SweepSpec {
 
 /// How a sweep forms its designs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum SweepKind {
     /// Design k takes the kth of every parameter's `values`.
@@ -48,6 +50,7 @@ pub enum SweepKind {
 
 /// One swept parameter.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct SweepParameter {
     /// A design variable's name (`gj`) or a study-file number's dotted path

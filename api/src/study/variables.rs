@@ -8,6 +8,7 @@ use crate::error::SpecError;
 
 /// One design variable D_j.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct DesignVariable {
     /// Unique name (ASCII letters, digits, `_`, `-`), the key of the variable in
@@ -43,6 +44,7 @@ fn one() -> f64 {
 /// define a piecewise-linear distribution along the span, and those stations must
 /// include the root (0) and the tip (1), as in the paper's case 3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum VariableTarget {
     /// GJ/GJ_baseline, a uniform factor on the baseline torsional stiffness
@@ -101,6 +103,7 @@ impl VariableTarget {
 
 /// Side constraints lower ≤ D ≤ upper.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Bounds {
     /// Lower bound, in the variable's unit.

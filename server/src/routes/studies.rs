@@ -5,8 +5,8 @@ use axum::extract::{Path, Query, State};
 use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use rotor_api::study::is_parameter_path;
-use rotor_api::views::{BestView, DesignJob, DesignView, IterationView, StudySummary};
-use rotor_api::{JobState, StudySpec};
+use rotor_api::views::{BestView, DesignJob, DesignView, ExportView, IterationView, StudySummary};
+use rotor_api::{ErrorBody, JobState, StudySpec};
 use serde::Deserialize;
 use std::sync::Arc;
 
@@ -61,9 +61,13 @@ async fn study(
 
 /// Create a study from a JSON study spec (the same shape as a study file).
 #[utoipa::path(post, path = "/v1/studies", tag = "studies",
-    request_body(content = Object, description = "A StudySpec", content_type = "application/json"),
-    responses((status = 201, body = StudySummary), (status = 400, description = "malformed JSON"),
-        (status = 401), (status = 413), (status = 422, description = "invalid study, field named")),
+    request_body(content = StudySpec, description = "A study specification (the shape of a study file)", content_type = "application/json"),
+    responses((status = 201, description = "the new study", body = StudySummary),
+        (status = 400, description = "malformed JSON", body = ErrorBody),
+        (status = 401, description = "missing or wrong bearer token", body = ErrorBody),
+        (status = 413, description = "body too large", body = ErrorBody),
+        (status = 422, description = "invalid study, field named", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)),
     security(("bearer" = [])))]
 pub async fn create(
     State(app): State<Arc<App>>,
@@ -88,7 +92,9 @@ pub async fn create(
 
 /// Every study, oldest first.
 #[utoipa::path(get, path = "/v1/studies", tag = "studies",
-    responses((status = 200, body = Vec<StudySummary>)))]
+    responses((status = 200, description = "every study", body = Vec<StudySummary>),
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)))]
 pub async fn list(State(app): State<Arc<App>>) -> Result<Json<Vec<StudySummary>>, ApiError> {
     let mut c = app.sched.store().read().await?;
     let mut out = Vec::new();
@@ -102,7 +108,10 @@ pub async fn list(State(app): State<Arc<App>>) -> Result<Json<Vec<StudySummary>>
 /// One study: state, phase, designs evaluated and in flight, best feasible design.
 #[utoipa::path(get, path = "/v1/studies/{id}", tag = "studies",
     params(("id" = String, Path, description = "study id")),
-    responses((status = 200, body = StudySummary), (status = 404)))]
+    responses((status = 200, description = "the study", body = StudySummary),
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
+        (status = 404, description = "no such study", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)))]
 pub async fn get(
     State(app): State<Arc<App>>,
     Path(id): Path<String>,
@@ -115,7 +124,10 @@ pub async fn get(
 /// The study's designs, by index.
 #[utoipa::path(get, path = "/v1/studies/{id}/designs", tag = "studies",
     params(("id" = String, Path, description = "study id")),
-    responses((status = 200, body = Vec<DesignView>), (status = 404)))]
+    responses((status = 200, description = "the designs", body = Vec<DesignView>),
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
+        (status = 404, description = "no such study", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)))]
 pub async fn list_designs(
     State(app): State<Arc<App>>,
     Path(id): Path<String>,
@@ -133,7 +145,10 @@ pub async fn list_designs(
 /// One design with its full evaluation (diagnostics), optimizer report and jobs.
 #[utoipa::path(get, path = "/v1/studies/{id}/designs/{index}", tag = "studies",
     params(("id" = String, Path, description = "study id"), ("index" = u32, Path, description = "design index")),
-    responses((status = 200, body = DesignView), (status = 404)))]
+    responses((status = 200, description = "the design with its evaluation, report and jobs", body = DesignView),
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
+        (status = 404, description = "no such study or design", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)))]
 pub async fn get_design(
     State(app): State<Arc<App>>,
     Path((id, index)): Path<(String, String)>,
@@ -181,7 +196,10 @@ pub async fn get_design(
 /// Optimizer iterations: approximations, move limits, predicted versus actual.
 #[utoipa::path(get, path = "/v1/studies/{id}/iterations", tag = "studies",
     params(("id" = String, Path, description = "study id")),
-    responses((status = 200, body = Vec<IterationView>), (status = 404)))]
+    responses((status = 200, description = "the optimizer's calls", body = Vec<IterationView>),
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
+        (status = 404, description = "no such study", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)))]
 pub async fn iterations(
     State(app): State<Arc<App>>,
     Path(id): Path<String>,
@@ -211,7 +229,11 @@ pub async fn iterations(
 /// Cancel a running study.
 #[utoipa::path(post, path = "/v1/studies/{id}/cancel", tag = "studies",
     params(("id" = String, Path, description = "study id")),
-    responses((status = 200, body = StudySummary), (status = 401), (status = 404), (status = 409)),
+    responses((status = 200, description = "the cancelled study", body = StudySummary),
+        (status = 401, description = "missing or wrong bearer token", body = ErrorBody),
+        (status = 404, description = "no such study", body = ErrorBody),
+        (status = 409, description = "the study is not running", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)),
     security(("bearer" = [])))]
 pub async fn cancel(
     State(app): State<Arc<App>>,
@@ -225,6 +247,7 @@ pub async fn cancel(
 
 /// Export format.
 #[derive(Debug, Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct ExportQuery {
     /// csv or json (default json).
     pub format: Option<String>,
@@ -241,7 +264,12 @@ fn csv_field(s: &str) -> String {
 /// Export every design: CSV (one row per design) or JSON (study, spec and designs).
 #[utoipa::path(get, path = "/v1/studies/{id}/export", tag = "studies",
     params(("id" = String, Path, description = "study id"), ExportQuery),
-    responses((status = 200, description = "text/csv or application/json"), (status = 400), (status = 404)))]
+    responses((status = 200, description = "JSON (study, spec, designs) or CSV (one row per design)",
+            content((ExportView = "application/json"), (String = "text/csv"))),
+        (status = 400, description = "format is not csv or json", body = ErrorBody),
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
+        (status = 404, description = "no such study", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)))]
 pub async fn export(
     State(app): State<Arc<App>>,
     Path(id): Path<String>,
@@ -256,11 +284,13 @@ pub async fn export(
         .collect::<Result<_, _>>()?;
     match q.format.as_deref().unwrap_or("json") {
         "json" => {
-            let s = summary(&app, &mut c, &st, &spec).await?;
-            Ok(
-                Json(serde_json::json!({"study": s, "spec": &*spec, "designs": views}))
-                    .into_response(),
-            )
+            let export = ExportView {
+                designs: views,
+                spec: (*spec).clone(),
+                study: summary(&app, &mut c, &st, &spec).await?,
+            };
+            // Through a `Value`, as always: every object's keys in alphabetical order.
+            Ok(Json(serde_json::to_value(export)?).into_response())
         }
         "csv" => {
             let vnames = variable_names(&spec);

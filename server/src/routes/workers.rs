@@ -6,8 +6,9 @@ use axum::http::StatusCode;
 use axum::response::{IntoResponse, Response};
 use rotor_api::views::ReportAnswer;
 use rotor_api::{
-    CompletionAnswer, CompletionBatch, CompletionItem, CompletionStatus, Heartbeat, JobFailure,
-    JobResult, LeaseBatch, LeaseRequest, MAX_JOBS_PER_LEASE, MAX_RESULTS_PER_BATCH,
+    CompletionAnswer, CompletionBatch, CompletionItem, CompletionStatus, ErrorBody, Heartbeat,
+    JobFailure, JobResult, LeaseAnswer, LeaseBatch, LeaseRenewal, LeaseRequest, MAX_JOBS_PER_LEASE,
+    MAX_RESULTS_PER_BATCH,
 };
 use serde::Deserialize;
 use std::sync::Arc;
@@ -19,6 +20,7 @@ use crate::scheduler::{ReportStatus, SchedError};
 
 /// Long-poll wait.
 #[derive(Debug, Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct LeaseQuery {
     /// How long to wait for a ready job (ms), bounded by the coordinator's maximum.
     #[param(value_type = Option<u64>)]
@@ -28,10 +30,13 @@ pub struct LeaseQuery {
 /// Lease one ready job (or, with `max_jobs`, up to that many in one answer); 204
 /// when none became ready within the wait.
 #[utoipa::path(post, path = "/v1/jobs/lease", tag = "workers", params(LeaseQuery),
-    request_body(content = Object, description = "LeaseRequest {worker_id, kinds, max_jobs?, analysis?} (max_jobs 1 to 64; analysis: the worker build, see rotor-worker --version)"),
-    responses((status = 200, description = "a Lease; with max_jobs a LeaseBatch {leases: [Lease, ...]} of 1 to max_jobs"),
+    request_body(content = LeaseRequest, description = "max_jobs 1 to 64; analysis: the worker build, see rotor-worker --version", content_type = "application/json"),
+    responses((status = 200, description = "a Lease; with max_jobs a LeaseBatch of 1 to max_jobs leases", body = LeaseAnswer),
         (status = 204, description = "nothing to do"),
-        (status = 400), (status = 401)),
+        (status = 400, description = "malformed body, bad wait_ms or max_jobs (field named)", body = ErrorBody),
+        (status = 401, description = "missing or wrong bearer token", body = ErrorBody),
+        (status = 413, description = "body too large", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)),
     security(("bearer" = [])))]
 pub async fn lease(
     State(app): State<Arc<App>>,
@@ -66,34 +71,47 @@ pub async fn lease(
     Ok(if leases.is_empty() {
         StatusCode::NO_CONTENT.into_response()
     } else if req.max_jobs.is_some() {
-        Json(LeaseBatch { leases }).into_response()
+        Json(LeaseAnswer::Batch(LeaseBatch { leases })).into_response()
     } else {
-        Json(leases.into_iter().next()).into_response()
+        match leases.into_iter().next() {
+            Some(l) => Json(LeaseAnswer::One(l)).into_response(),
+            None => StatusCode::NO_CONTENT.into_response(),
+        }
     })
 }
 
 /// Extend a lease.
 #[utoipa::path(post, path = "/v1/jobs/{id}/heartbeat", tag = "workers",
     params(("id" = String, Path, description = "job id")),
-    request_body(content = Object, description = "Heartbeat {lease_id, worker_id}"),
-    responses((status = 200, description = "LeaseRenewal"), (status = 401), (status = 404),
-        (status = 409, description = "job cancelled"), (status = 410, description = "lease expired or foreign")),
+    request_body(content = Heartbeat, content_type = "application/json"),
+    responses((status = 200, description = "the lease's new expiry", body = LeaseRenewal),
+        (status = 400, description = "malformed body", body = ErrorBody),
+        (status = 401, description = "missing or wrong bearer token", body = ErrorBody),
+        (status = 404, description = "no such job", body = ErrorBody),
+        (status = 409, description = "job cancelled", body = ErrorBody),
+        (status = 410, description = "lease expired or foreign", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)),
     security(("bearer" = [])))]
 pub async fn heartbeat(
     State(app): State<Arc<App>>,
     Path(id): Path<String>,
     JsonBody(hb): JsonBody<Heartbeat>,
-) -> Result<Response, ApiError> {
-    let r = app.sched.heartbeat(&id, &hb).await?;
-    Ok(Json(r).into_response())
+) -> Result<Json<LeaseRenewal>, ApiError> {
+    Ok(Json(app.sched.heartbeat(&id, &hb).await?))
 }
 
 /// Post a job's output. Repeating the same completion is harmless.
 #[utoipa::path(post, path = "/v1/jobs/{id}/complete", tag = "workers",
     params(("id" = String, Path, description = "job id")),
-    request_body(content = Object, description = "JobResult {lease_id, job_id, worker_id, output}"),
-    responses((status = 200, body = ReportAnswer), (status = 400), (status = 401), (status = 404),
-        (status = 409, description = "job cancelled"), (status = 410, description = "lease expired or foreign")),
+    request_body(content = JobResult, content_type = "application/json"),
+    responses((status = 200, description = "accepted or already_completed", body = ReportAnswer),
+        (status = 400, description = "malformed body, or a job id that differs from the path's", body = ErrorBody),
+        (status = 401, description = "missing or wrong bearer token", body = ErrorBody),
+        (status = 404, description = "no such job", body = ErrorBody),
+        (status = 409, description = "job cancelled, or another analysis build's study", body = ErrorBody),
+        (status = 410, description = "lease expired or foreign", body = ErrorBody),
+        (status = 413, description = "body too large", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)),
     security(("bearer" = [])))]
 pub async fn complete(
     State(app): State<Arc<App>>,
@@ -112,10 +130,12 @@ pub async fn complete(
 /// Post several jobs' outputs at once; each is accepted or refused on its own, as
 /// `/v1/jobs/{id}/complete` would take it alone, and a refused one changes nothing.
 #[utoipa::path(post, path = "/v1/jobs/complete", tag = "workers",
-    request_body(content = Object, description = "CompletionBatch {results: [JobResult, ...]} (1 to 64)"),
-    responses((status = 200, description = "CompletionAnswer {results: [{job_id, status, message?}, ...]}, in the request's order; status accepted | already_completed | lease_expired | conflict | not_found"),
-        (status = 400, description = "malformed, or not 1 to 64 results (field results)"), (status = 401),
-        (status = 413)),
+    request_body(content = CompletionBatch, description = "1 to 64 results", content_type = "application/json"),
+    responses((status = 200, description = "one item per result, in the request's order", body = CompletionAnswer),
+        (status = 400, description = "malformed, or not 1 to 64 results (field results)", body = ErrorBody),
+        (status = 401, description = "missing or wrong bearer token", body = ErrorBody),
+        (status = 413, description = "body too large", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)),
     security(("bearer" = [])))]
 pub async fn complete_batch(
     State(app): State<Arc<App>>,
@@ -161,9 +181,14 @@ pub async fn complete_batch(
 /// Report that a job could not be completed.
 #[utoipa::path(post, path = "/v1/jobs/{id}/fail", tag = "workers",
     params(("id" = String, Path, description = "job id")),
-    request_body(content = Object, description = "JobFailure {lease_id, job_id, worker_id, reason, retryable}"),
-    responses((status = 200, body = ReportAnswer), (status = 400), (status = 401), (status = 404),
-        (status = 409), (status = 410)),
+    request_body(content = JobFailure, content_type = "application/json"),
+    responses((status = 200, description = "requeued or failed", body = ReportAnswer),
+        (status = 400, description = "malformed body, or a job id that differs from the path's", body = ErrorBody),
+        (status = 401, description = "missing or wrong bearer token", body = ErrorBody),
+        (status = 404, description = "no such job", body = ErrorBody),
+        (status = 409, description = "job cancelled", body = ErrorBody),
+        (status = 410, description = "lease expired or foreign", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)),
     security(("bearer" = [])))]
 pub async fn fail(
     State(app): State<Arc<App>>,
