@@ -7,6 +7,7 @@ use crate::jobs::StudyId;
 
 /// Design k of a study: a value for every design variable.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Design {
     /// The study the design belongs to.
@@ -31,6 +32,7 @@ pub struct Design {
 
 /// Where a design comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum DesignPhase {
     /// Design 0 at the baseline values.
@@ -47,8 +49,19 @@ pub enum DesignPhase {
     Sweep,
 }
 
+crate::states::order_by_name!(DesignPhase);
+crate::states::names!(DesignPhase, "design phase", {
+    Baseline => "baseline",
+    StartingSet => "starting_set",
+    Optimization => "optimization",
+    Restoration => "restoration",
+    User => "user",
+    Sweep => "sweep",
+});
+
 /// One named behaviour constraint value, feasible when ≤ 0.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ConstraintValue {
     /// Name, e.g. `zeta_2`, `root_torsion`, `t_f` (see
@@ -61,6 +74,7 @@ pub struct ConstraintValue {
 
 /// The outcome of analysing one design.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Evaluation {
     /// Objective to minimize; for the built-in analysis ζ_P, the real part of the

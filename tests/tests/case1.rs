@@ -6,11 +6,11 @@
 //! (`tests/golden/case1-path.json`, within 1e-9 relative; `UPDATE_GOLDEN=1`
 //! rewrites it).
 
-use rotor_api::client::DesignRecord;
+use rotor_api::views::DesignView;
 use rotor_e2e::binaries;
 use std::process::Command;
 
-fn rotor_run(workers: usize) -> (serde_json::Value, Vec<DesignRecord>) {
+fn rotor_run(workers: usize) -> (serde_json::Value, Vec<DesignView>) {
     let dir = tempfile::tempdir().unwrap();
     let study = concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -93,7 +93,7 @@ fn case1_runs_end_to_end_and_does_not_depend_on_worker_count() {
         },
     );
     assert!(
-        d1.iter().all(|d| d.state != "failed"),
+        d1.iter().all(|d| d.state != rotor_api::DesignState::Failed),
         "a design failed: {d1:?}"
     );
     let baseline = d1[0].objective.expect("baseline evaluated");

@@ -4,16 +4,15 @@ use axum::Json;
 use axum::extract::{Path, Query, State};
 use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
-use rotor_api::StudySpec;
 use rotor_api::study::is_parameter_path;
+use rotor_api::views::{BestView, DesignJob, DesignView, ExportView, IterationView, StudySummary};
+use rotor_api::{ErrorBody, JobState, StudySpec};
 use serde::Deserialize;
 use std::sync::Arc;
 
 use super::App;
 use super::error::{ApiError, RawBody};
-use super::views::{
-    BestView, DesignView, IterationView, ProposedView, StudySummary, variable_names,
-};
+use super::views::{design_view, proposed_view, study_summary, variable_names};
 use crate::store::{Conn, designs, jobs, steps, studies};
 use crate::study_problem;
 
@@ -34,7 +33,7 @@ async fn summary(
     super::views::overlay_leased(&mut jc, leased);
     let best = match designs::best_feasible(c, &st.id).await? {
         Some(d) => {
-            let v = DesignView::from_row(spec, &d)?;
+            let v = design_view(spec, &d)?;
             Some(BestView {
                 index: d.idx,
                 objective: d.objective.unwrap_or(f64::NAN),
@@ -43,7 +42,7 @@ async fn summary(
         }
         None => None,
     };
-    let mut summary = StudySummary::new(st, &dc, &jc, best);
+    let mut summary = study_summary(st, &dc, &jc, best);
     summary.analysis = app.sched.analysis_of(&st.id);
     Ok(summary)
 }
@@ -62,9 +61,13 @@ async fn study(
 
 /// Create a study from a JSON study spec (the same shape as a study file).
 #[utoipa::path(post, path = "/v1/studies", tag = "studies",
-    request_body(content = Object, description = "A StudySpec", content_type = "application/json"),
-    responses((status = 201, body = StudySummary), (status = 400, description = "malformed JSON"),
-        (status = 401), (status = 413), (status = 422, description = "invalid study, field named")),
+    request_body(content = StudySpec, description = "A study specification (the shape of a study file)", content_type = "application/json"),
+    responses((status = 201, description = "the new study", body = StudySummary),
+        (status = 400, description = "malformed JSON", body = ErrorBody),
+        (status = 401, description = "missing or wrong bearer token", body = ErrorBody),
+        (status = 413, description = "body too large", body = ErrorBody),
+        (status = 422, description = "invalid study, field named", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)),
     security(("bearer" = [])))]
 pub async fn create(
     State(app): State<Arc<App>>,
@@ -89,7 +92,9 @@ pub async fn create(
 
 /// Every study, oldest first.
 #[utoipa::path(get, path = "/v1/studies", tag = "studies",
-    responses((status = 200, body = Vec<StudySummary>)))]
+    responses((status = 200, description = "every study", body = Vec<StudySummary>),
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)))]
 pub async fn list(State(app): State<Arc<App>>) -> Result<Json<Vec<StudySummary>>, ApiError> {
     let mut c = app.sched.store().read().await?;
     let mut out = Vec::new();
@@ -103,7 +108,10 @@ pub async fn list(State(app): State<Arc<App>>) -> Result<Json<Vec<StudySummary>>
 /// One study: state, phase, designs evaluated and in flight, best feasible design.
 #[utoipa::path(get, path = "/v1/studies/{id}", tag = "studies",
     params(("id" = String, Path, description = "study id")),
-    responses((status = 200, body = StudySummary), (status = 404)))]
+    responses((status = 200, description = "the study", body = StudySummary),
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
+        (status = 404, description = "no such study", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)))]
 pub async fn get(
     State(app): State<Arc<App>>,
     Path(id): Path<String>,
@@ -116,7 +124,10 @@ pub async fn get(
 /// The study's designs, by index.
 #[utoipa::path(get, path = "/v1/studies/{id}/designs", tag = "studies",
     params(("id" = String, Path, description = "study id")),
-    responses((status = 200, body = Vec<DesignView>), (status = 404)))]
+    responses((status = 200, description = "the designs", body = Vec<DesignView>),
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
+        (status = 404, description = "no such study", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)))]
 pub async fn list_designs(
     State(app): State<Arc<App>>,
     Path(id): Path<String>,
@@ -126,7 +137,7 @@ pub async fn list_designs(
     let rows = designs::list(&mut c, &id).await?;
     let views = rows
         .iter()
-        .map(|d| DesignView::from_row(&spec, d))
+        .map(|d| design_view(&spec, d))
         .collect::<Result<_, _>>()?;
     Ok(Json(views))
 }
@@ -134,7 +145,10 @@ pub async fn list_designs(
 /// One design with its full evaluation (diagnostics), optimizer report and jobs.
 #[utoipa::path(get, path = "/v1/studies/{id}/designs/{index}", tag = "studies",
     params(("id" = String, Path, description = "study id"), ("index" = u32, Path, description = "design index")),
-    responses((status = 200, body = DesignView), (status = 404)))]
+    responses((status = 200, description = "the design with its evaluation, report and jobs", body = DesignView),
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
+        (status = 404, description = "no such study or design", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)))]
 pub async fn get_design(
     State(app): State<Arc<App>>,
     Path((id, index)): Path<(String, String)>,
@@ -149,7 +163,7 @@ pub async fn get_design(
     let d = designs::get(&mut c, &id, idx)
         .await?
         .ok_or_else(|| ApiError::not_found(format!("no design {idx} in study {id}")))?;
-    let mut v = DesignView::from_row(&spec, &d)?;
+    let mut v = design_view(&spec, &d)?;
     v.evaluation = d
         .evaluation
         .as_deref()
@@ -160,18 +174,19 @@ pub async fn get_design(
     v.jobs = Some(
         js.iter()
             .map(|j| {
-                let (state, attempts) = app
-                    .sched
-                    .shown_job(j.id)
-                    .unwrap_or((j.state.as_str(), j.attempts));
+                let (state, attempts) = app.sched.shown_job(j.id).unwrap_or((j.state, j.attempts));
                 // Provenance of a done job: the worker and the analysis build.
-                let done = state == "done";
-                serde_json::json!({
-                    "id": j.id.to_string(), "node": j.node, "kind": j.kind,
-                    "state": state, "attempts": attempts, "error": j.error,
-                    "worker_id": if done { j.worker_id.as_deref() } else { None },
-                    "analysis": if done { j.analysis.as_deref() } else { None },
-                })
+                let done = state == JobState::Done;
+                DesignJob {
+                    analysis: j.analysis.clone().filter(|_| done),
+                    attempts,
+                    error: j.error.clone(),
+                    id: j.id.to_string(),
+                    kind: j.kind,
+                    node: j.node,
+                    state,
+                    worker_id: j.worker_id.clone().filter(|_| done),
+                }
             })
             .collect(),
     );
@@ -181,7 +196,10 @@ pub async fn get_design(
 /// Optimizer iterations: approximations, move limits, predicted versus actual.
 #[utoipa::path(get, path = "/v1/studies/{id}/iterations", tag = "studies",
     params(("id" = String, Path, description = "study id")),
-    responses((status = 200, body = Vec<IterationView>), (status = 404)))]
+    responses((status = 200, description = "the optimizer's calls", body = Vec<IterationView>),
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
+        (status = 404, description = "no such study", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)))]
 pub async fn iterations(
     State(app): State<Arc<App>>,
     Path(id): Path<String>,
@@ -195,7 +213,7 @@ pub async fn iterations(
         let designs = rows
             .iter()
             .filter(|d| d.step_seq == s.seq)
-            .map(|d| ProposedView::from_row(&spec, d))
+            .map(|d| proposed_view(&spec, d))
             .collect::<Result<_, _>>()?;
         out.push(IterationView {
             iteration: s.seq,
@@ -211,7 +229,11 @@ pub async fn iterations(
 /// Cancel a running study.
 #[utoipa::path(post, path = "/v1/studies/{id}/cancel", tag = "studies",
     params(("id" = String, Path, description = "study id")),
-    responses((status = 200, body = StudySummary), (status = 401), (status = 404), (status = 409)),
+    responses((status = 200, description = "the cancelled study", body = StudySummary),
+        (status = 401, description = "missing or wrong bearer token", body = ErrorBody),
+        (status = 404, description = "no such study", body = ErrorBody),
+        (status = 409, description = "the study is not running", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)),
     security(("bearer" = [])))]
 pub async fn cancel(
     State(app): State<Arc<App>>,
@@ -225,6 +247,7 @@ pub async fn cancel(
 
 /// Export format.
 #[derive(Debug, Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct ExportQuery {
     /// csv or json (default json).
     pub format: Option<String>,
@@ -241,7 +264,12 @@ fn csv_field(s: &str) -> String {
 /// Export every design: CSV (one row per design) or JSON (study, spec and designs).
 #[utoipa::path(get, path = "/v1/studies/{id}/export", tag = "studies",
     params(("id" = String, Path, description = "study id"), ExportQuery),
-    responses((status = 200, description = "text/csv or application/json"), (status = 400), (status = 404)))]
+    responses((status = 200, description = "JSON (study, spec, designs) or CSV (one row per design)",
+            content((ExportView = "application/json"), (String = "text/csv"))),
+        (status = 400, description = "format is not csv or json", body = ErrorBody),
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
+        (status = 404, description = "no such study", body = ErrorBody),
+        (status = 500, description = "internal error", body = ErrorBody)))]
 pub async fn export(
     State(app): State<Arc<App>>,
     Path(id): Path<String>,
@@ -252,15 +280,17 @@ pub async fn export(
     let rows = designs::list(&mut c, &id).await?;
     let views: Vec<DesignView> = rows
         .iter()
-        .map(|d| DesignView::from_row(&spec, d))
+        .map(|d| design_view(&spec, d))
         .collect::<Result<_, _>>()?;
     match q.format.as_deref().unwrap_or("json") {
         "json" => {
-            let s = summary(&app, &mut c, &st, &spec).await?;
-            Ok(
-                Json(serde_json::json!({"study": s, "spec": &*spec, "designs": views}))
-                    .into_response(),
-            )
+            let export = ExportView {
+                designs: views,
+                spec: (*spec).clone(),
+                study: summary(&app, &mut c, &st, &spec).await?,
+            };
+            // Through a `Value`, as always: every object's keys in alphabetical order.
+            Ok(Json(serde_json::to_value(export)?).into_response())
         }
         "csv" => {
             let vnames = variable_names(&spec);
