@@ -105,13 +105,17 @@ fn an_extreme_value_fails_its_design_not_the_study() {
     assert!(out.status.success(), "{}: {stdout}", out.status);
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     assert_eq!(v["study"]["state"], "finished", "{}", v["study"]);
-    let designs: Vec<DesignRecord> = serde_json::from_value(v["designs"].clone()).unwrap();
+    let designs: Vec<DesignView> = serde_json::from_value(v["designs"].clone()).unwrap();
     let d5 = &designs[5];
-    assert_eq!(d5.state, "failed", "{d5:?}");
+    assert_eq!(d5.state, rotor_api::DesignState::Failed, "{d5:?}");
     let why = d5.failure.as_deref().unwrap_or_default();
     assert!(why.contains("beyond the bound"), "{why}");
     assert!(
-        designs.iter().filter(|d| d.state == "evaluated").count() >= 10,
+        designs
+            .iter()
+            .filter(|d| d.state == rotor_api::DesignState::Evaluated)
+            .count()
+            >= 10,
         "{designs:?}"
     );
     assert!(v["study"]["best_feasible"]["objective"].is_number());

@@ -103,7 +103,7 @@ fn five_thousand_idle_connections_do_not_starve_the_coordinator() {
         }
     }
     let s = wait_over(&client, &id, Duration::from_secs(120));
-    assert_eq!(s.state, "finished", "{s:?}");
+    assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
 }
 
 #[test]

@@ -40,7 +40,7 @@ fn a_study_resumed_from_a_backup_finishes_with_the_same_designs() {
         let id = client.create_study(&spec).unwrap().id;
         assert_eq!(
             wait_over(&client, &id, Duration::from_secs(120)).state,
-            "finished"
+            rotor_api::StudyState::Finished
         );
         client.designs(&id).unwrap()
     };
@@ -91,7 +91,7 @@ fn a_study_resumed_from_a_backup_finishes_with_the_same_designs() {
     let _w = Worker::start(&server.url, TOKEN, &cfg, 2);
     assert_eq!(
         wait_over(&client, &id, Duration::from_secs(120)).state,
-        "finished"
+        rotor_api::StudyState::Finished
     );
     assert_eq!(
         fingerprint(&client.designs(&id).unwrap()),
@@ -121,7 +121,10 @@ fn an_idle_worker_exits_after_its_idle_limit() {
     let mut w = Worker::start_with(&server.url, TOKEN, &cfg, 2, &["--idle-exit-s", "1"]);
     let status = w.child.wait().unwrap();
     assert!(status.success(), "{status}");
-    assert_eq!(client.study(&id).unwrap().state, "finished");
+    assert_eq!(
+        client.study(&id).unwrap().state,
+        rotor_api::StudyState::Finished
+    );
 
     // A bad value is refused with the flag's name.
     let out = Command::new(&binaries().worker)

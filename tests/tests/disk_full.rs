@@ -87,7 +87,7 @@ fn a_full_disk_answers_507_loses_nothing_and_the_study_finishes_once_freed() {
         let id = client.create_study(&spec).unwrap().id;
         assert_eq!(
             wait_over(&client, &id, Duration::from_secs(120)).state,
-            "finished"
+            rotor_api::StudyState::Finished
         );
         fingerprint(&client.designs(&id).unwrap())
     };
@@ -112,7 +112,7 @@ fn a_full_disk_answers_507_loses_nothing_and_the_study_finishes_once_freed() {
     // While full, the study stalls but reads go on and show nothing lost.
     std::thread::sleep(Duration::from_secs(2));
     let during = client.study(&id).unwrap();
-    assert_eq!(during.state, "running", "{during:?}");
+    assert_eq!(during.state, rotor_api::StudyState::Running, "{during:?}");
     assert!(during.designs_evaluated >= 2, "{during:?}");
     let stored_during = client.designs(&id).unwrap();
     assert!(client.get_text("/healthz").is_ok());
@@ -120,7 +120,7 @@ fn a_full_disk_answers_507_loses_nothing_and_the_study_finishes_once_freed() {
     // Space freed: the study finishes as if nothing happened.
     std::fs::remove_file(&filler).unwrap();
     let s = wait_over(&client, &id, Duration::from_secs(120));
-    assert_eq!(s.state, "finished", "{s:?}");
+    assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
     let designs = client.designs(&id).unwrap();
     assert_eq!(fingerprint(&designs), reference);
     // What was stored during the fill is unchanged in the final designs.

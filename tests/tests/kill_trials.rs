@@ -87,7 +87,7 @@ fn seeded_sigkills_leave_the_designs_bit_identical() {
         let id = client.create_study(&spec).unwrap().id;
         assert_eq!(
             wait_over(&client, &id, Duration::from_secs(120)).state,
-            "finished"
+            rotor_api::StudyState::Finished
         );
         fingerprint(&client.designs(&id).unwrap())
     };
@@ -131,7 +131,11 @@ fn seeded_sigkills_leave_the_designs_bit_identical() {
             "trial {trial}: {target:?} killed at {moments:?}: {:?}, {} designs",
             s.state, s.designs_evaluated
         );
-        assert_eq!(s.state, "finished", "trial {trial} (seed {seed}): {s:?}");
+        assert_eq!(
+            s.state,
+            rotor_api::StudyState::Finished,
+            "trial {trial} (seed {seed}): {s:?}"
+        );
         assert_eq!(
             fingerprint(&client.designs(&id).unwrap()),
             reference,

@@ -124,7 +124,7 @@ fn a_partitioned_worker_loses_its_lease_and_its_late_result_is_refused() {
         let id = client.create_study(&spec).unwrap().id;
         assert_eq!(
             wait_over(&client, &id, Duration::from_secs(120)).state,
-            "finished"
+            rotor_api::StudyState::Finished
         );
         fingerprint(&client.designs(&id).unwrap())
     };
@@ -210,7 +210,7 @@ fn a_partitioned_worker_loses_its_lease_and_its_late_result_is_refused() {
         refused,
         "no refusal of the late result in the cut-off worker's log:\n{log}"
     );
-    assert_eq!(s.state, "finished", "{s:?}");
+    assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
     let designs = client.designs(&id).unwrap();
     assert_eq!(fingerprint(&designs), reference);
     // The job the cut-off worker held was finished by another worker.
