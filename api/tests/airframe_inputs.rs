@@ -66,7 +66,7 @@ fn a_study_without_the_new_fields_serializes_as_before() {
     // The frozen copy of the case-1 file from before the airframe fields.
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../worker/tests/golden/case1-legacy.toml"
+        "/../physics/tests/golden/case1-legacy.toml"
     );
     let spec = StudySpec::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let v = serde_json::to_value(&spec).unwrap();

@@ -95,7 +95,7 @@ fn evaluate_json_is_the_library_evaluation() {
         let printed: Evaluation =
             serde_json::from_value(json(&["evaluate", &path, "--json"])).unwrap();
         let spec = common::study(study);
-        let local = rotor_worker::recipe::evaluate(&spec, &BTreeMap::new()).unwrap();
+        let local = rotor_physics::recipe::evaluate(&spec, &BTreeMap::new()).unwrap();
         assert_eq!(printed, local, "{study}");
         let names: Vec<String> = printed.constraints.iter().map(|c| c.name.clone()).collect();
         assert_eq!(names, spec.behaviour_constraint_names(), "{study}");

@@ -54,10 +54,10 @@ fn evaluate_with_a_path_is_the_evaluation_of_the_changed_study() {
     spec.rotor.lock_number = 7.1;
     spec.aircraft.tail.area_ratio = Some(0.08);
     let gj = BTreeMap::from([("gj".to_string(), 0.9)]);
-    let local = rotor_worker::recipe::evaluate(&spec, &gj).unwrap();
+    let local = rotor_physics::recipe::evaluate(&spec, &gj).unwrap();
     assert_eq!(printed, local);
     let own =
-        rotor_worker::recipe::evaluate(&common::study("case1-soft-inplane.toml"), &gj).unwrap();
+        rotor_physics::recipe::evaluate(&common::study("case1-soft-inplane.toml"), &gj).unwrap();
     assert_ne!(printed.objective, own.objective);
 }
 

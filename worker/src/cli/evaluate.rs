@@ -4,8 +4,8 @@
 use std::fmt::Write as _;
 
 use super::{StudyArgs, print_json, print_text};
-use crate::flight::{InflexionResult, ModePair};
-use crate::recipe::{Diagnostics, evaluate};
+use rotor_physics::flight::{InflexionResult, ModePair};
+use rotor_physics::recipe::{Diagnostics, evaluate};
 
 fn pair(name: &str, p: &ModePair) -> String {
     let [a, b] = p.roots;

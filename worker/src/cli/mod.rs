@@ -15,7 +15,7 @@ use anyhow::Context;
 use clap::{Args, Subcommand};
 use rotor_api::StudySpec;
 
-use crate::setup::{
+use rotor_physics::setup::{
     DesignValues, SetupError, design_values, split_assignments, values::parse_assignments,
 };
 

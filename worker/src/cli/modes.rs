@@ -1,8 +1,8 @@
 //! `rotor-worker modes STUDY.toml [--set NAME=VALUE ...] [--json]`.
 
 use super::{StudyArgs, print_json, print_text};
-use crate::blade::{ModesReport, rotating_modes};
-use crate::setup::{blade::modes_options, designed_blade};
+use rotor_physics::blade::{ModesReport, rotating_modes};
+use rotor_physics::setup::{blade::modes_options, designed_blade};
 
 /// Solves the designed blade's coupled rotating modes and prints them.
 pub fn run(args: &StudyArgs) -> anyhow::Result<()> {

@@ -3,9 +3,9 @@
 use serde::Serialize;
 
 use super::{TrimArgs, print_json, print_text};
-use crate::rotor::trim;
-use crate::setup::analysis::{rotor_speed, stability_options};
-use crate::stability::{StabilityReport, stability_at_trim};
+use rotor_physics::rotor::trim;
+use rotor_physics::setup::analysis::{rotor_speed, stability_options};
+use rotor_physics::stability::{StabilityReport, stability_at_trim};
 
 /// What `stability --json` prints: the flight condition, the trim's convergence
 /// and the report (`exponents[]` with `real_per_rev`, `imag_per_rev`, `kind`,

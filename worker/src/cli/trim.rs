@@ -3,8 +3,8 @@
 use clap::Args;
 
 use super::{StudyArgs, print_json, print_text};
-use crate::rotor::{format_report, trim_report};
-use crate::setup::rotor_setup;
+use rotor_physics::rotor::{format_report, trim_report};
+use rotor_physics::setup::rotor_setup;
 
 /// Arguments of `trim` (and of the analyses that start from a trim).
 #[derive(Debug, Args)]
@@ -18,7 +18,7 @@ pub struct TrimArgs {
 
 impl TrimArgs {
     /// The rotor set-up the arguments select.
-    pub fn setup(&self) -> anyhow::Result<crate::setup::RotorSetup> {
+    pub fn setup(&self) -> anyhow::Result<rotor_physics::setup::RotorSetup> {
         let (spec, values) = self.study.load()?;
         let mut setup = rotor_setup(&spec, &values)?;
         if let Some(mu) = self.advance_ratio {

@@ -36,7 +36,7 @@ pub struct ServiceOptions {
     /// Long-poll wait per lease request.
     pub lease_wait: Duration,
     /// The analysis build it presents to the coordinator (default
-    /// [`crate::ANALYSIS_ID`]).
+    /// [`crate::ANALYSIS_ID`], from `rotor_physics`).
     pub analysis_id: String,
 }
 
@@ -290,7 +290,7 @@ fn execute(opts: &ServiceOptions, lease: &Lease) -> Outcome {
                 },
             }
         }
-        _ => match crate::recipe::run_stage(&input) {
+        _ => match rotor_physics::recipe::run_stage(&input) {
             Ok(v) => Outcome::Output(v),
             // The recipe's errors are properties of the design or of this build:
             // another attempt would fail the same way.

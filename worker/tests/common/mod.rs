@@ -1,4 +1,5 @@
-//! Shared helpers of the recipe's integration tests: the study files.
+//! Shared helpers of the `rotor-worker` command-line tests: the study files and
+//! the built binary.
 
 #![allow(dead_code)]
 
