@@ -3,27 +3,17 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rotor_physics::blade::{
-    FrequencyTargets, ModesOptions, TuningOptions, baseline_blade, rotating_modes, tune_stiffness,
+    ModesOptions, TuningOptions, baseline_blade, rotating_modes, tune_stiffness,
 };
+use rotor_physics::fixtures::{CHORD, SOFT_LAG, baseline_targets, tuned_baseline_blade};
 use std::hint::black_box;
 
 fn modes(c: &mut Criterion) {
     let opts = ModesOptions::default();
-    let targets = FrequencyTargets {
-        flap: 1.12,
-        lag: 0.73,
-        torsion: 3.2,
-    };
-    let mut blade = tune_stiffness(
-        &baseline_blade(0.055),
-        &targets,
-        &opts,
-        &TuningOptions::default(),
-    )
-    .expect("tuning")
-    .properties;
+    let targets = baseline_targets(SOFT_LAG);
+    let mut blade = tuned_baseline_blade(CHORD, SOFT_LAG, &opts);
     for s in &mut blade.sections {
-        s.x_i = 0.025 * 0.055;
+        s.x_i = 0.025 * CHORD;
     }
     c.bench_function("modes_default_mesh", |b| {
         b.iter(|| rotating_modes(black_box(&blade), black_box(&opts)).expect("modes"))
@@ -31,7 +21,7 @@ fn modes(c: &mut Criterion) {
     c.bench_function("tune_default_mesh", |b| {
         b.iter(|| {
             tune_stiffness(
-                black_box(&baseline_blade(0.055)),
+                black_box(&baseline_blade(CHORD)),
                 &targets,
                 &opts,
                 &TuningOptions::default(),

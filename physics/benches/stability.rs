@@ -5,36 +5,20 @@
 //! outside the timed loop.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use rotor_physics::blade::{
-    FrequencyTargets, ModesOptions, TuningOptions, baseline_blade, rotating_modes, tune_stiffness,
-};
+use rotor_physics::blade::ModesOptions;
+use rotor_physics::fixtures::{CHORD, SOFT_LAG, rotor_model, tuned_baseline_blade};
 use rotor_physics::rotor::{
-    AircraftParams, Numerics, Perturbation, RotorModel, RotorParams, conditions_at, trim,
+    AircraftParams, Numerics, Perturbation, RotorParams, conditions_at, trim,
 };
 use rotor_physics::stability::{StabilityOptions, references, stability};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let opts = ModesOptions::default();
-    let targets = FrequencyTargets {
-        flap: 1.12,
-        lag: 0.73,
-        torsion: 3.2,
-    };
-    let blade = tune_stiffness(
-        &baseline_blade(0.055),
-        &targets,
-        &opts,
-        &TuningOptions::default(),
-    )
-    .expect("tuning")
-    .properties;
-    let basis = rotating_modes(&blade, &opts).expect("modes").basis;
-    let model = RotorModel::new(
-        basis,
-        blade,
+    let model = rotor_model(
+        tuned_baseline_blade(CHORD, SOFT_LAG, &opts),
         RotorParams::baseline(),
-        Numerics::default().gauss_per_element,
+        &opts,
     );
     let ac = AircraftParams::baseline();
     let trimmed = trim(&model, &ac, &Numerics::default(), None)

@@ -7,9 +7,8 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use rotor_physics::blade::{
-    FrequencyTargets, ModesOptions, TuningOptions, baseline_blade, rotating_modes, tune_stiffness,
-};
+use rotor_physics::blade::ModesOptions;
+use rotor_physics::fixtures::{SOFT_LAG, rotor_model, tuned_baseline_blade};
 use rotor_physics::rotor::perturb::perturb_using;
 use rotor_physics::rotor::residual::LinearizeMethod;
 use rotor_physics::rotor::trim::trim_using;
@@ -19,26 +18,8 @@ use rotor_physics::rotor::{
 
 fn model() -> RotorModel {
     let rp = RotorParams::baseline();
-    let targets = FrequencyTargets {
-        flap: 1.12,
-        lag: 0.73,
-        torsion: 3.2,
-    };
     let opts = ModesOptions::default();
-    let tuned = tune_stiffness(
-        &baseline_blade(rp.chord()),
-        &targets,
-        &opts,
-        &TuningOptions::default(),
-    )
-    .expect("tuning");
-    let modes = rotating_modes(&tuned.properties, &opts).expect("modes");
-    RotorModel::new(
-        modes.basis,
-        tuned.properties,
-        rp,
-        Numerics::default().gauss_per_element,
-    )
+    rotor_model(tuned_baseline_blade(rp.chord(), SOFT_LAG, &opts), rp, &opts)
 }
 
 fn bench(c: &mut Criterion) {

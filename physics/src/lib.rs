@@ -25,6 +25,8 @@ pub const ANALYSIS_VERSION: &str = concat!(
 );
 
 pub mod blade;
+#[doc(hidden)]
+pub mod fixtures;
 pub mod flight;
 pub mod recipe;
 pub mod rotor;

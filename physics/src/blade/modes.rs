@@ -296,25 +296,13 @@ pub fn modes_of_model(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::blade::{FrequencyTargets, TuningOptions, baseline_blade, tune_stiffness};
+    use crate::blade::baseline_blade;
+    use crate::fixtures::{CHORD, SOFT_LAG, tuned_baseline_blade};
 
     fn coupled_blade() -> BladeProperties {
-        let opts = ModesOptions::default();
-        let targets = FrequencyTargets {
-            flap: 1.12,
-            lag: 0.73,
-            torsion: 3.2,
-        };
-        let mut b = tune_stiffness(
-            &baseline_blade(0.055),
-            &targets,
-            &opts,
-            &TuningOptions::default(),
-        )
-        .unwrap()
-        .properties;
+        let mut b = tuned_baseline_blade(CHORD, SOFT_LAG, &ModesOptions::default());
         for s in &mut b.sections {
-            s.x_i = 0.2 * 0.055;
+            s.x_i = 0.2 * CHORD;
         }
         b
     }

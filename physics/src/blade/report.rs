@@ -230,10 +230,8 @@ fn ordinal_word(n: u32) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::blade::{
-        FrequencyTargets, ModesOptions, TuningOptions, baseline_blade, rotating_modes,
-        tune_stiffness,
-    };
+    use crate::blade::{ModesOptions, rotating_modes};
+    use crate::fixtures::{CHORD, SOFT_LAG, tuned_baseline};
 
     #[test]
     fn ordinals_read_as_english() {
@@ -252,18 +250,7 @@ mod tests {
     #[test]
     fn report_json_has_the_promised_fields_and_hz_matches_per_rev() {
         let opts = ModesOptions::default();
-        let targets = FrequencyTargets {
-            flap: 1.12,
-            lag: 0.73,
-            torsion: 3.2,
-        };
-        let tuned = tune_stiffness(
-            &baseline_blade(0.055),
-            &targets,
-            &opts,
-            &TuningOptions::default(),
-        )
-        .unwrap();
+        let tuned = tuned_baseline(CHORD, SOFT_LAG, &opts);
         let modes = rotating_modes(&tuned.properties, &opts).unwrap();
         let omega = 218.0 / 4.91;
         let report = ModesReport::new(&modes, &tuned.properties, omega).with_tuning(&tuned);

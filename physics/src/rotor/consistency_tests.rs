@@ -165,24 +165,11 @@ fn elastic_shapes_get_the_classical_centrifugal_stiffness() {
 /// measured 8e-8; 3 points leave 1e-5 on the sixth mode).
 #[test]
 fn vacuum_jacobian_reproduces_finite_element_frequencies() {
-    use crate::blade::{
-        FrequencyTargets, ModesOptions, TuningOptions, baseline_blade, rotating_modes,
-        tune_stiffness,
-    };
+    use crate::blade::{ModesOptions, rotating_modes};
+    use crate::fixtures::{SOFT_LAG, tuned_baseline};
     let chord = RotorParams::baseline().chord();
-    let targets = FrequencyTargets {
-        flap: 1.12,
-        lag: 0.73,
-        torsion: 3.2,
-    };
     let opts = ModesOptions::default();
-    let tuned = tune_stiffness(
-        &baseline_blade(chord),
-        &targets,
-        &opts,
-        &TuningOptions::default(),
-    )
-    .unwrap();
+    let tuned = tuned_baseline(chord, SOFT_LAG, &opts);
     for x_i in [0.0, 0.1 * chord] {
         let mut props = tuned.properties.clone();
         for s in &mut props.sections {

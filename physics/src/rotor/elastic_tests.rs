@@ -12,10 +12,8 @@ use super::elastic::{
 use super::residual::{Conditions, Controls, LinearizeOptions, linearize};
 use super::{RotorModel, RotorParams};
 use crate::blade::basis::ModeShape;
-use crate::blade::{
-    BladeProperties, FrequencyTargets, ModalBasis, ModeKind, ModesOptions, Section, TuningOptions,
-    baseline_blade, rotating_modes, tune_stiffness,
-};
+use crate::blade::{BladeProperties, ModalBasis, ModeKind, ModesOptions, Section, rotating_modes};
+use crate::fixtures::{SOFT_LAG, tuned_baseline_blade};
 
 /// A deterministic, sign-mixed state of length n and scale a.
 fn state(n: usize, a: f64) -> Vec<f64> {
@@ -24,20 +22,8 @@ fn state(n: usize, a: f64) -> Vec<f64> {
 
 fn fe_soft_inplane(x_i: f64) -> RotorModel {
     let chord = RotorParams::baseline().chord();
-    let targets = FrequencyTargets {
-        flap: 1.12,
-        lag: 0.73,
-        torsion: 3.2,
-    };
     let opts = ModesOptions::default();
-    let mut props = tune_stiffness(
-        &baseline_blade(chord),
-        &targets,
-        &opts,
-        &TuningOptions::default(),
-    )
-    .unwrap()
-    .properties;
+    let mut props = tuned_baseline_blade(chord, SOFT_LAG, &opts);
     for s in &mut props.sections {
         s.x_i = x_i;
     }

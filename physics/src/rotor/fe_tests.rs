@@ -3,9 +3,8 @@
 
 use super::report::{format_report, trim_report};
 use super::{AircraftParams, Numerics, RotorModel, RotorParams};
-use crate::blade::{
-    FrequencyTargets, ModesOptions, TuningOptions, baseline_blade, rotating_modes, tune_stiffness,
-};
+use crate::blade::ModesOptions;
+use crate::fixtures::{rotor_model, tuned_baseline_blade};
 
 pub(crate) fn fe_model(lag: f64, x_i: f64, x_a: f64) -> RotorModel {
     fe_model_with(lag, x_i, x_a, &ModesOptions::default())
@@ -15,30 +14,12 @@ pub(crate) fn fe_model(lag: f64, x_i: f64, x_a: f64) -> RotorModel {
 /// x_I, x_A (by R), on the mesh and modes of `opts`.
 pub(crate) fn fe_model_with(lag: f64, x_i: f64, x_a: f64, opts: &ModesOptions) -> RotorModel {
     let rp = RotorParams::baseline();
-    let targets = FrequencyTargets {
-        flap: 1.12,
-        lag,
-        torsion: 3.2,
-    };
-    let tuned = tune_stiffness(
-        &baseline_blade(rp.chord()),
-        &targets,
-        opts,
-        &TuningOptions::default(),
-    )
-    .unwrap();
-    let mut props = tuned.properties;
+    let mut props = tuned_baseline_blade(rp.chord(), lag, opts);
     for s in &mut props.sections {
         s.x_i = x_i;
         s.x_a = x_a;
     }
-    let modes = rotating_modes(&props, opts).unwrap();
-    RotorModel::new(
-        modes.basis,
-        props,
-        rp,
-        Numerics::default().gauss_per_element,
-    )
+    rotor_model(props, rp, opts)
 }
 
 /// Baseline trims at μ = 0.3 converge. The root-load paths are compared in the

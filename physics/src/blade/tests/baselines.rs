@@ -1,21 +1,16 @@
 //! The paper's baseline blades: tuned, solved and printed.
 
 use crate::blade::{
-    BladeProperties, FrequencyTargets, ModeKind, ModesOptions, ModesReport, TuningOptions,
-    baseline_blade, rotating_modes, tune_stiffness,
+    BladeProperties, ModeKind, ModesOptions, ModesReport, TuningOptions, baseline_blade,
+    rotating_modes, tune_stiffness,
 };
-
-const CHORD: f64 = 0.055;
+use crate::fixtures::{CHORD, SOFT_LAG, STIFF_LAG, baseline_targets};
 /// Ω = ΩR / R of the studies' baseline (218 m/s, 4.91 m; `docs/physics.md` §12),
 /// rad/s.
 const OMEGA: f64 = 218.0 / 4.91;
 
 fn tuned_report(blade: &BladeProperties, lag: f64) -> ModesReport {
-    let targets = FrequencyTargets {
-        flap: 1.12,
-        lag,
-        torsion: 3.2,
-    };
+    let targets = baseline_targets(lag);
     let opts = ModesOptions::default();
     let tuned = tune_stiffness(blade, &targets, &opts, &TuningOptions::default()).unwrap();
     let modes = rotating_modes(&tuned.properties, &opts).unwrap();
@@ -31,7 +26,7 @@ fn labels(r: &ModesReport) -> Vec<(ModeKind, u32)> {
 #[test]
 fn soft_inplane_baseline_modes() {
     use ModeKind::*;
-    let r = tuned_report(&baseline_blade(CHORD), 0.73);
+    let r = tuned_report(&baseline_blade(CHORD), SOFT_LAG);
     assert_eq!(
         labels(&r),
         [
@@ -57,7 +52,7 @@ fn soft_inplane_baseline_modes() {
 #[test]
 fn stiff_inplane_baseline_modes() {
     use ModeKind::*;
-    let r = tuned_report(&baseline_blade(CHORD), 1.43);
+    let r = tuned_report(&baseline_blade(CHORD), STIFF_LAG);
     assert_eq!(labels(&r)[..3], [(Flap, 1), (Lag, 1), (Torsion, 1)]);
 }
 
@@ -76,7 +71,7 @@ fn nonuniform_case3_style_blade_modes() {
             ..s
         })
         .collect();
-    let r = tuned_report(&blade, 0.73);
+    let r = tuned_report(&blade, SOFT_LAG);
     let torsion = r
         .modes
         .iter()

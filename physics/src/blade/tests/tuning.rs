@@ -4,9 +4,7 @@ use crate::blade::{
     BladeError, FrequencyTargets, ModeKind, ModesOptions, TuningOptions, baseline_blade,
     rotating_modes, tune_stiffness,
 };
-
-/// c/R of the baseline blade (`docs/physics.md` §12).
-const CHORD: f64 = 0.055;
+use crate::fixtures::{CHORD, SOFT_LAG, STIFF_LAG, baseline_targets, tuned_baseline};
 
 fn check_tuning(targets: FrequencyTargets) {
     let opts = ModesOptions::default();
@@ -49,20 +47,12 @@ fn check_tuning(targets: FrequencyTargets) {
 
 #[test]
 fn tuning_reproduces_the_soft_inplane_baseline() {
-    check_tuning(FrequencyTargets {
-        flap: 1.12,
-        lag: 0.73,
-        torsion: 3.2,
-    });
+    check_tuning(baseline_targets(SOFT_LAG));
 }
 
 #[test]
 fn tuning_reproduces_the_stiff_inplane_baseline() {
-    check_tuning(FrequencyTargets {
-        flap: 1.12,
-        lag: 1.43,
-        torsion: 3.2,
-    });
+    check_tuning(baseline_targets(STIFF_LAG));
 }
 
 #[test]
@@ -72,31 +62,17 @@ fn tuning_keeps_offsets_and_tunes_with_them_at_zero() {
         s.x_i = 0.1 * CHORD;
         s.x_a = -0.02 * CHORD;
     }
-    let targets = FrequencyTargets {
-        flap: 1.12,
-        lag: 0.73,
-        torsion: 3.2,
-    };
+    let targets = baseline_targets(SOFT_LAG);
     let opts = ModesOptions::default();
     let tuned = tune_stiffness(&blade, &targets, &opts, &TuningOptions::default()).unwrap();
     assert_eq!(tuned.properties.sections[0].x_i, 0.1 * CHORD);
-    let plain = tune_stiffness(
-        &baseline_blade(CHORD),
-        &targets,
-        &opts,
-        &TuningOptions::default(),
-    )
-    .unwrap();
+    let plain = tuned_baseline(CHORD, SOFT_LAG, &opts);
     assert!((tuned.scale_gj - plain.scale_gj).abs() < 1e-9 * plain.scale_gj);
 }
 
 #[test]
 fn tuning_that_runs_out_of_iterations_reports_them() {
-    let targets = FrequencyTargets {
-        flap: 1.12,
-        lag: 1.43,
-        torsion: 3.2,
-    };
+    let targets = baseline_targets(STIFF_LAG);
     let opts = TuningOptions {
         tolerance: 1e-10,
         max_iterations: 1,

@@ -6,9 +6,8 @@
 use std::sync::OnceLock;
 
 use super::*;
-use crate::blade::{
-    FrequencyTargets, ModesOptions, TuningOptions, baseline_blade, rotating_modes, tune_stiffness,
-};
+use crate::blade::ModesOptions;
+use crate::fixtures::{SOFT_LAG, rotor_model, tuned_baseline_blade};
 use crate::rotor::elastic::{elastic_forces, elastic_tangent};
 use crate::rotor::params::{AircraftParams, Numerics, RotorParams};
 use crate::rotor::trim::{INFLOW_ONLY, Perturbation, Problem, Solved, trim_using};
@@ -21,20 +20,8 @@ fn offset_fe_model() -> &'static RotorModel {
     static MODEL: OnceLock<RotorModel> = OnceLock::new();
     MODEL.get_or_init(|| {
         let rp = RotorParams::baseline();
-        let targets = FrequencyTargets {
-            flap: 1.12,
-            lag: 0.73,
-            torsion: 3.2,
-        };
         let opts = ModesOptions::default();
-        let mut props = tune_stiffness(
-            &baseline_blade(rp.chord()),
-            &targets,
-            &opts,
-            &TuningOptions::default(),
-        )
-        .expect("tuning")
-        .properties;
+        let mut props = tuned_baseline_blade(rp.chord(), SOFT_LAG, &opts);
         for s in &mut props.sections {
             s.x_i = 0.005;
             s.x_a = -0.003;
@@ -42,13 +29,7 @@ fn offset_fe_model() -> &'static RotorModel {
             // the chordwise one exercises the e_ζ inertia terms.
             s.k_m1 = s.k_m2 / 3.0;
         }
-        let modes = rotating_modes(&props, &opts).expect("modes");
-        RotorModel::new(
-            modes.basis,
-            props,
-            rp,
-            Numerics::default().gauss_per_element,
-        )
+        rotor_model(props, rp, &opts)
     })
 }
 

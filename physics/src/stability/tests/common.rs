@@ -21,9 +21,8 @@ pub fn rk4_transition(a: impl Fn(f64) -> DMatrix<f64>, steps: usize) -> DMatrix<
     x
 }
 
-use crate::blade::{
-    FrequencyTargets, ModesOptions, TuningOptions, baseline_blade, rotating_modes, tune_stiffness,
-};
+use crate::blade::ModesOptions;
+use crate::fixtures::{CHORD, rotor_model, tuned_baseline_blade};
 use crate::rotor::{
     AircraftParams, Conditions, Numerics, PeriodicState, Perturbation, RotorModel, RotorParams,
     TrimState, conditions_at, trim,
@@ -33,27 +32,11 @@ use crate::rotor::{
 /// 1.12/rev, torsion 3.2/rev and the given lag frequency (0.73 soft, 1.43 stiff
 /// in-plane), six coupled rotating modes on the default mesh.
 pub fn baseline_model(lag: f64) -> RotorModel {
-    let rotor = RotorParams::baseline();
     let opts = ModesOptions::default();
-    let targets = FrequencyTargets {
-        flap: 1.12,
-        lag,
-        torsion: 3.2,
-    };
-    let blade = tune_stiffness(
-        &baseline_blade(0.055),
-        &targets,
+    rotor_model(
+        tuned_baseline_blade(CHORD, lag, &opts),
+        RotorParams::baseline(),
         &opts,
-        &TuningOptions::default(),
-    )
-    .expect("tuning")
-    .properties;
-    let modes = rotating_modes(&blade, &opts).expect("modes");
-    RotorModel::new(
-        modes.basis,
-        blade,
-        rotor,
-        Numerics::default().gauss_per_element,
     )
 }
 
