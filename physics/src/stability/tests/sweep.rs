@@ -1,18 +1,15 @@
-//! A sweep of the advance ratio for the soft in-plane baseline: the first two lag
-//! modes' exponents, labelled consistently along the sweep (run with
-//! `--nocapture` to print the markdown table).
+//! A sweep of the advance ratio with modes followed by continuity, on a blade
+//! whose modes the aerodynamics mixes. The lag modes' sweep of the soft in-plane
+//! baseline is the integration test `tests/lag_sweep.rs` (through the study
+//! set-up; it holds the checks this module's lag sweep had).
 
 use super::common::{ROTOR_SPEED, baseline_model, trimmed};
-use crate::blade::{ModeKind, ModesOptions, rotating_modes};
+use crate::blade::{ModesOptions, rotating_modes};
 use crate::rotor::RotorModel;
 use crate::stability::{StabilityOptions, StabilityReport, references, references_from, stability};
 
 /// The sweep μ = 0, 0.05, ..., 0.4 about the coupled trim (each from the
 /// previous trim), each point's modes followed from the previous point's.
-pub fn soft_inplane_sweep() -> Vec<(f64, StabilityReport)> {
-    sweep(&baseline_model(0.73))
-}
-
 fn sweep(model: &RotorModel) -> Vec<(f64, StabilityReport)> {
     let base = references(&model.basis);
     let options = StabilityOptions::default();
@@ -31,57 +28,6 @@ fn sweep(model: &RotorModel) -> Vec<(f64, StabilityReport)> {
         out.push((mu, r));
     }
     out
-}
-
-/// Along the sweep, the exponents labelled lag 1 and lag 2 stay on the basis's
-/// lag modes (participation above one half), their frequencies move
-/// continuously (< 0.03/rev per step of 0.05 in μ) and stay near the rotating
-/// natural frequencies; lag 1 is stable and lag 2 weakly damped or weakly
-/// unstable (|ζ| < 0.02).
-#[test]
-fn lag_modes_are_labelled_consistently_along_mu() {
-    let sweep = soft_inplane_sweep();
-    let mut table = String::from(
-        "| μ | lag 1 ζ (1/rev) | lag 1 ω (1/rev) | lag 1 ζ (1/s) | lag 2 ζ (1/rev) | lag 2 ω (1/rev) | lag 2 ζ (1/s) |\n\
-         |---|---|---|---|---|---|---|\n",
-    );
-    let mut previous: Option<[(f64, usize); 2]> = None;
-    for (mu, r) in &sweep {
-        let lag = [1, 2].map(|o| r.mode(ModeKind::Lag, o).expect("lag mode"));
-        table.push_str(&format!(
-            "| {mu:.2} | {:.6} | {:.5} | {:.4} | {:.6} | {:.5} | {:.4} |\n",
-            lag[0].real_per_rev,
-            lag[0].imag_per_rev,
-            lag[0].real_per_s,
-            lag[1].real_per_rev,
-            lag[1].imag_per_rev,
-            lag[1].real_per_s
-        ));
-        for (e, nu) in lag.iter().zip([0.73, 4.46]) {
-            assert!(e.participation > 0.5, "μ {mu}: {e:?}");
-            // Lag 1 falls from 0.70 in hover to 0.675/rev at μ = 0.4 with the
-            // pitched coupling (0.732 with the unpitched model), hence 0.07.
-            assert!((e.imag_per_rev - nu).abs() < 0.07, "μ {mu}: {e:?}");
-        }
-        // Lag 1 is stable; lag 2 is near neutral along the sweep (weakly unstable
-        // around μ = 0.3), the flap–lag–torsion coupling of the pitched blade (see
-        // `lag2.rs` for the independent checks and the README).
-        assert!(lag[0].real_per_rev < 0.0, "μ {mu}: {:?}", lag[0]);
-        assert!(lag[1].real_per_rev.abs() < 0.02, "μ {mu}: {:?}", lag[1]);
-        if let Some(p) = previous {
-            for (e, (w, k)) in lag.iter().zip(p) {
-                assert_eq!(e.mode_index, k);
-                // 0.03: lag 1 moves smoothly by 0.0201/rev from μ = 0.35 to 0.4
-                // (0.6948 → 0.6747) as its damping grows with the coupling.
-                assert!(
-                    (e.imag_per_rev - w).abs() < 0.03,
-                    "μ {mu}: {e:?} after ω = {w}"
-                );
-            }
-        }
-        previous = Some(lag.map(|e| (e.imag_per_rev, e.mode_index)));
-    }
-    println!("{table}");
 }
 
 /// A blade with chordwise offsets (x_I = +0.09c, x_A = −0.055c) whose second
