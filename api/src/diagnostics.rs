@@ -3,7 +3,7 @@
 //!
 //! An [`Evaluation`](crate::Evaluation) carries its diagnostics as free JSON,
 //! because an external analysis may report anything. The built-in analysis
-//! (`rotor_physics::recipe::assemble::Diagnostics`) writes the sections below;
+//! (`rotor_physics::recipe::Diagnostics`) writes the sections below;
 //! [`Diagnostics::read`] parses each section on its own, so a reader gets every
 //! section it understands and the names of the ones it could not parse, and an
 //! external analysis that reports only, say, `t_f_s` still gets that figure.

@@ -38,11 +38,11 @@
 //! Every mismatch of every case is reported at once (name, golden, got,
 //! tolerance), then the test fails.
 //!
-//! **Blessing.** `ROTOR_BLESS=1 cargo test -p rotor-physics --test golden`
+//! **Blessing.** `UPDATE_GOLDEN=1 cargo test -p rotor-physics --test golden`
 //! rewrites every golden file from the current results and prints what changed
 //! (old → new and the relative change per quantity, added and removed
 //! quantities, label changes); golden files without a study are removed.
-//! Without `ROTOR_BLESS`, a missing golden file is a failure that names this
+//! Without `UPDATE_GOLDEN`, a missing golden file is a failure that names this
 //! command. Review the printed changes and commit the golden files with the change
 //! that moved them, giving the reason.
 
@@ -56,7 +56,7 @@ use serde::{Deserialize, Serialize};
 mod curate;
 use curate::curate;
 
-const BLESS_COMMAND: &str = "ROTOR_BLESS=1 cargo test -p rotor-physics --test golden";
+const BLESS_COMMAND: &str = "UPDATE_GOLDEN=1 cargo test -p rotor-physics --test golden";
 
 /// Tolerance of one quantity family: |got − golden| ≤ max(rel·|golden|, abs).
 struct Tolerance {
@@ -383,7 +383,7 @@ fn read_golden(path: &Path) -> Result<Option<Golden>, String> {
 }
 
 fn blessing() -> bool {
-    std::env::var("ROTOR_BLESS").is_ok_and(|v| !v.is_empty() && v != "0")
+    std::env::var("UPDATE_GOLDEN").is_ok_and(|v| !v.is_empty() && v != "0")
 }
 
 #[test]

@@ -10,14 +10,10 @@
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-/// Dominant motion of a mode, from its modal energy shares.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ModeKind {
-    Flap,
-    Lag,
-    Torsion,
-}
+/// Dominant motion of a mode, from its modal energy shares: the wire type, so
+/// that the diagnostics' readers (`rotor_api::diagnostics`) name modes as the
+/// physics does.
+pub use rotor_api::diagnostics::ModeKind;
 
 /// One mode shape evaluated at a spanwise station (lengths by R).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

@@ -7,9 +7,11 @@
 //! also gets one figure per swept parameter (`plot_sweep.rs`).
 
 use plotters::prelude::*;
+use rotor_api::Evaluation;
 use rotor_api::StudySpec;
 use rotor_api::client::Client;
-use rotor_api::views::{DesignView, StudySummary};
+use rotor_api::diagnostics::{Diagnostics, ModeKind};
+use rotor_api::views::{DesignView, ExportView, StudySummary};
 use std::path::{Path, PathBuf};
 
 use crate::local::Source;
@@ -43,7 +45,8 @@ struct Point {
     index: f64,
     feasible: bool,
     design: DesignView,
-    diagnostics: serde_json::Value,
+    /// The built-in analysis's diagnostics, typed (sections it lacks are None).
+    diagnostics: Diagnostics,
 }
 
 fn plot_study(client: &Client, study: Option<&str>, out: &Path) -> anyhow::Result<()> {
@@ -57,22 +60,36 @@ fn plot_study(client: &Client, study: Option<&str>, out: &Path) -> anyhow::Resul
             .map(|s| s.id.clone())
             .ok_or_else(|| anyhow::anyhow!("the database holds no study"))?,
     };
-    let export: serde_json::Value = client
+    let export: ExportView = client
         .get_json(&format!("/v1/studies/{id}/export?format=json"))
         .map_err(|e| anyhow::anyhow!("study {id}: {e}"))?;
-    let spec: StudySpec = serde_json::from_value(export["spec"].clone())?;
+    let spec: StudySpec = export.spec;
     let designs = client
         .designs(&id)
         .map_err(|e| anyhow::anyhow!("designs: {e}"))?;
     let mut points = Vec::new();
     for d in designs.into_iter().filter(|d| d.objective.is_some()) {
-        let full: serde_json::Value = client
+        let full: DesignView = client
             .get_json(&format!("/v1/studies/{id}/designs/{}", d.index))
             .map_err(|e| anyhow::anyhow!("design {}: {e}", d.index))?;
+        let evaluation: Option<Evaluation> = full
+            .evaluation
+            .map(serde_json::from_value)
+            .transpose()
+            .map_err(|e| anyhow::anyhow!("design {}: its evaluation: {e}", d.index))?;
+        let diagnostics = evaluation
+            .map(|e| Diagnostics::read(&e.diagnostics))
+            .unwrap_or_default();
+        for (section, why) in &diagnostics.unparsed {
+            eprintln!(
+                "design {}: diagnostics `{section}` not plotted: {why}",
+                d.index
+            );
+        }
         points.push(Point {
             index: d.index as f64,
             feasible: d.feasible == Some(true),
-            diagnostics: full["evaluation"]["diagnostics"].clone(),
+            diagnostics,
             design: d,
         });
     }
@@ -141,34 +158,26 @@ fn plot_study(client: &Client, study: Option<&str>, out: &Path) -> anyhow::Resul
             false,
         )
     })?;
-    let num = |v: &serde_json::Value| v.as_f64();
-    if points.iter().any(|q| q.diagnostics["t_f_s"].is_number()) {
+    if points.iter().any(|q| q.diagnostics.t_f_s.is_some()) {
         figure("t_f.svg", &|p| {
-            let limit = points[0].diagnostics["flight"]["settings"]["t_f_limit_s"]
-                .as_f64()
-                .unwrap_or(2.0);
+            let limit = spec.constraints.t_f_limit_s;
             history(
                 p,
                 &title("time to the inflexion point (Fig. 5)"),
                 "T_F (s)",
-                &[Line::of(&points, "T_F", |q| num(&q.diagnostics["t_f_s"]))],
+                &[Line::of(&points, "T_F", |q| q.diagnostics.t_f_s)],
                 &[(limit, "limit")],
                 true,
             )
         })?;
     }
-    if points
-        .iter()
-        .any(|q| q.diagnostics["stability"].is_object())
-    {
+    if points.iter().any(|q| q.diagnostics.stability.is_some()) {
         figure("lag_modes.svg", &|p| {
-            let lag = |ordinal: i64| {
+            let lag = |ordinal: u32| {
                 move |q: &Point| {
-                    q.diagnostics["stability"]["exponents"]
-                        .as_array()?
-                        .iter()
-                        .find(|e| e["kind"] == "lag" && e["ordinal"] == ordinal)
-                        .and_then(|e| e["real_per_rev"].as_f64())
+                    q.diagnostics
+                        .exponent(ModeKind::Lag, ordinal)
+                        .map(|e| e.real_per_rev)
                 }
             };
             history(
@@ -184,29 +193,31 @@ fn plot_study(client: &Client, study: Option<&str>, out: &Path) -> anyhow::Resul
             )
         })?;
     }
-    if points
-        .iter()
-        .any(|q| q.diagnostics["root_loads"].is_object())
-    {
+    if points.iter().any(|q| q.diagnostics.root_loads.is_some()) {
         figure("root_loads.svg", &|p| {
-            let r = &points[0].diagnostics["root_loads"];
-            let mut limits = Vec::new();
-            if let Some(d) = r["delta_m_y"].as_f64() {
-                limits.push((1.0 + d, "1 + ΔM_y"));
-            }
-            if let Some(d) = r["delta_m_x"].as_f64() {
-                limits.push((1.0 + d, "1 + ΔM_x"));
-            }
+            let limits = match points
+                .iter()
+                .find_map(|q| q.diagnostics.root_loads.as_ref())
+            {
+                Some(r) => vec![
+                    (1.0 + r.delta_m_y, "1 + ΔM_y"),
+                    (1.0 + r.delta_m_x, "1 + ΔM_x"),
+                ],
+                None => Vec::new(),
+            };
             history(
                 p,
                 &title("peak-to-peak root loads / baseline (Fig. 7)"),
                 "ratio",
                 &[
                     Line::of(&points, "flap bending M_yR", |q| {
-                        num(&q.diagnostics["root_loads"]["flap_bending_ratio"])
+                        q.diagnostics
+                            .root_loads
+                            .as_ref()
+                            .map(|r| r.flap_bending_ratio)
                     }),
                     Line::of(&points, "torsion M_xR", |q| {
-                        num(&q.diagnostics["root_loads"]["torsion_ratio"])
+                        q.diagnostics.root_loads.as_ref().map(|r| r.torsion_ratio)
                     }),
                 ],
                 &limits,
@@ -214,10 +225,7 @@ fn plot_study(client: &Client, study: Option<&str>, out: &Path) -> anyhow::Resul
             )
         })?;
     }
-    if points
-        .iter()
-        .any(|q| q.diagnostics["flight"]["modes"].is_object())
-    {
+    if points.iter().any(|q| q.diagnostics.flight.is_some()) {
         figure("poles.svg", &|p| {
             poles(p, &title("flight-mechanics poles (Fig. 8)"), &points)
         })?;
@@ -362,24 +370,34 @@ fn history(
     Ok(())
 }
 
+/// The two identified flight modes.
+#[derive(Clone, Copy)]
+enum FlightModeName {
+    ShortPeriod,
+    Phugoid,
+}
+
 /// The short-period and phugoid roots of every design in the s plane.
 fn poles(path: &Path, title: &str, points: &[Point]) -> anyhow::Result<()> {
-    let roots = |q: &Point, mode: &str| -> Vec<(f64, f64)> {
-        q.diagnostics["flight"]["modes"][mode]["roots"]
-            .as_array()
-            .map(|v| {
-                v.iter()
-                    .filter_map(|r| Some((r["re"].as_f64()?, r["im"].as_f64()?)))
-                    .collect()
+    let roots = |q: &Point, mode: FlightModeName| -> Vec<(f64, f64)> {
+        q.diagnostics
+            .flight
+            .as_ref()
+            .map(|f| {
+                let m = match mode {
+                    FlightModeName::ShortPeriod => &f.modes.short_period,
+                    FlightModeName::Phugoid => &f.modes.phugoid,
+                };
+                m.roots.iter().map(|r| (r.re, r.im)).collect()
             })
             .unwrap_or_default()
     };
     let all: Vec<(f64, f64)> = points
         .iter()
         .flat_map(|q| {
-            roots(q, "short_period")
+            roots(q, FlightModeName::ShortPeriod)
                 .into_iter()
-                .chain(roots(q, "phugoid"))
+                .chain(roots(q, FlightModeName::Phugoid))
         })
         .collect();
     let (x0, x1) = range(all.iter().map(|p| p.0).chain([0.0]));
@@ -398,9 +416,12 @@ fn poles(path: &Path, title: &str, points: &[Point]) -> anyhow::Result<()> {
         .y_desc("imaginary part (rad/s)")
         .draw()?;
     chart.draw_series(LineSeries::new(vec![(0.0, y0), (0.0, y1)], BLACK.mix(0.5)))?;
-    for (k, (mode, label)) in [("short_period", "short period"), ("phugoid", "phugoid")]
-        .into_iter()
-        .enumerate()
+    for (k, (mode, label)) in [
+        (FlightModeName::ShortPeriod, "short period"),
+        (FlightModeName::Phugoid, "phugoid"),
+    ]
+    .into_iter()
+    .enumerate()
     {
         let color = COLORS[k];
         let of = |feasible: bool| {
