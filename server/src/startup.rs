@@ -19,9 +19,20 @@ pub struct ServerConfig {
     pub bind: SocketAddr,
     /// The SQLite file.
     pub db: PathBuf,
-    /// Bearer token of worker and mutating endpoints (else env `ROTOR_TOKEN`).
+    /// The main bearer token, every role (else env `ROTOR_TOKEN`); at least 16
+    /// characters.
     pub token: Option<String>,
-    /// Whether read endpoints need the token too.
+    /// A token for workers only (else env `ROTOR_WORKER_TOKEN`).
+    pub worker_token: Option<String>,
+    /// A token to create, cancel and read studies (else env `ROTOR_SUBMITTER_TOKEN`).
+    pub submitter_token: Option<String>,
+    /// A token to read studies only (else env `ROTOR_READER_TOKEN`).
+    pub reader_token: Option<String>,
+    /// Open the read endpoints to anyone who reaches the port (`--open-reads`);
+    /// by default they need a token with the reader role.
+    pub open_reads: bool,
+    /// Earlier name of the (now default) protected reads; kept so that old
+    /// configuration files still load. No effect.
     pub auth_reads: bool,
     /// Largest request body accepted (bytes), except job results.
     pub max_body_bytes: usize,
@@ -50,6 +61,10 @@ impl Default for ServerConfig {
             bind: SocketAddr::from(([127, 0, 0, 1], 8750)),
             db: PathBuf::from("rotor.db"),
             token: None,
+            worker_token: None,
+            submitter_token: None,
+            reader_token: None,
+            open_reads: false,
             auth_reads: false,
             max_body_bytes: 1 << 20,
             max_result_bytes: 64 << 20,
@@ -161,16 +176,24 @@ pub fn lock_database(db: &std::path::Path) -> anyhow::Result<std::fs::File> {
 impl Coordinator {
     /// Opens the database, recovers, binds the listener.
     pub async fn start(cfg: &ServerConfig) -> anyhow::Result<Self> {
-        let token = cfg
-            .token
-            .clone()
-            .or_else(|| std::env::var("ROTOR_TOKEN").ok())
-            .filter(|t| !t.is_empty())
-            .ok_or_else(|| {
-                anyhow::anyhow!(
-                    "no token: give --token, `token` in the config file, or ROTOR_TOKEN"
-                )
-            })?;
+        let from = |given: &Option<String>, env: &str| {
+            given
+                .clone()
+                .or_else(|| std::env::var(env).ok().filter(|t| !t.is_empty()))
+        };
+        let token = from(&cfg.token, "ROTOR_TOKEN").ok_or_else(|| {
+            anyhow::anyhow!("no token: give --token, `token` in the config file, or ROTOR_TOKEN")
+        })?;
+        let tokens = routes::Tokens::new(
+            &token,
+            from(&cfg.worker_token, "ROTOR_WORKER_TOKEN").as_deref(),
+            from(&cfg.submitter_token, "ROTOR_SUBMITTER_TOKEN").as_deref(),
+            from(&cfg.reader_token, "ROTOR_READER_TOKEN").as_deref(),
+        )
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        if cfg.open_reads && !cfg.bind.ip().is_loopback() {
+            tracing::warn!(bind = %cfg.bind, "reads are open (--open-reads) on a non-loopback address: anyone who reaches the port reads every study");
+        }
         let lock = lock_database(&cfg.db)?;
         let store = Store::open(&cfg.db).await?;
         let sched = Scheduler::new(store, cfg.scheduler());
@@ -178,8 +201,8 @@ impl Coordinator {
         tokio::spawn(sched.clone().reaper());
         let app = Arc::new(App {
             sched: sched.clone(),
-            token,
-            auth_reads: cfg.auth_reads,
+            tokens,
+            open_reads: cfg.open_reads,
             max_result_bytes: cfg.max_result_bytes,
         });
         let router = routes::router(app, cfg.max_body_bytes);

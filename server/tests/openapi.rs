@@ -37,13 +37,13 @@ fn served_openapi() -> serde_json::Value {
     let cfg = ServerConfig {
         bind: ([127, 0, 0, 1], 0).into(),
         db: dir.path().join("o.db"),
-        token: Some("tok".into()),
+        token: Some("tok-0123456789abcdef".into()),
         ..ServerConfig::default()
     };
     let c = rt.block_on(Coordinator::start(&cfg)).unwrap();
     let url = format!("http://{}", c.addr);
     rt.spawn(c.serve(std::future::pending()));
-    Client::new(&url, Some("tok".into()))
+    Client::new(&url, Some("tok-0123456789abcdef".into()))
         .get_json("/openapi.json")
         .unwrap()
 }
@@ -176,13 +176,13 @@ fn openapi_document_matches_the_routes() {
     let cfg = ServerConfig {
         bind: ([127, 0, 0, 1], 0).into(),
         db: dir.path().join("o.db"),
-        token: Some("tok".into()),
+        token: Some("tok-0123456789abcdef".into()),
         ..ServerConfig::default()
     };
     let c = rt.block_on(Coordinator::start(&cfg)).unwrap();
     let url = format!("http://{}", c.addr);
     rt.spawn(c.serve(std::future::pending()));
-    let client = Client::new(&url, Some("tok".into()));
+    let client = Client::new(&url, Some("tok-0123456789abcdef".into()));
     let doc: serde_json::Value = client.get_json("/openapi.json").unwrap();
     let mut documented: Vec<(String, String)> = Vec::new();
     for (path, ops) in doc["paths"].as_object().unwrap() {

@@ -11,7 +11,7 @@ use rotor_e2e::{
 };
 use std::time::Duration;
 
-const TOKEN: &str = "pin-token";
+const TOKEN: &str = "pin-token-0123456789abcdef";
 
 /// (worker_id, analysis) of every done job of study `id`.
 fn provenance(client: &Client, id: &str, designs: i64) -> Vec<(String, String)> {

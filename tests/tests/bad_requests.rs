@@ -5,7 +5,7 @@ use rotor_api::{JobResult, LeaseRequest};
 use rotor_e2e::{Server, analytic_study};
 use std::time::Duration;
 
-const TOKEN: &str = "right-token";
+const TOKEN: &str = "right-token-0123456789abcdef";
 
 /// Everything a client can see of the stored state.
 fn snapshot(c: &Client) -> String {

@@ -8,7 +8,7 @@ use rotor_api::{CompletionStatus, JobResult, Lease, LeaseRequest};
 use rotor_e2e::{Server, analytic_answer, analytic_study, four_at_once};
 use std::time::Duration;
 
-const TOKEN: &str = "batch-token";
+const TOKEN: &str = "batch-token-0123456789abcdef";
 
 fn worker() -> LeaseRequest {
     LeaseRequest {

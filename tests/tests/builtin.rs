@@ -9,8 +9,12 @@ use std::time::Duration;
 #[test]
 fn a_builtin_study_flows_through_the_job_graph() {
     let dir = tempfile::tempdir().unwrap();
-    let server = Server::start(&dir.path().join("builtin.db"), "t", &[]);
-    let client = Client::new(&server.url, Some("t".into()));
+    let server = Server::start(
+        &dir.path().join("builtin.db"),
+        "builtin-token-0123456789",
+        &[],
+    );
+    let client = Client::new(&server.url, Some("builtin-token-0123456789".into()));
     let mut spec = case1();
     spec.optimizer.max_designs = spec.design_variables.len() as u32 + 1;
     let id = client.create_study(&spec).unwrap().id;
@@ -30,7 +34,7 @@ fn a_builtin_study_flows_through_the_job_graph() {
 
     let cfg = dir.path().join("none.toml");
     std::fs::write(&cfg, "").unwrap();
-    let _w = Worker::start(&server.url, "t", &cfg, 1);
+    let _w = Worker::start(&server.url, "builtin-token-0123456789", &cfg, 1);
     let s = wait_over(&client, &id, Duration::from_secs(60));
     let designs = client.designs(&id).unwrap();
     let d0: serde_json::Value = client

@@ -8,7 +8,7 @@ use rotor_api::views::DesignView;
 use rotor_e2e::{Server, Worker, analytic_study, binaries, fingerprint, write_worker_config};
 use std::process::{Command, Output};
 
-const TOKEN: &str = "cli-token";
+const TOKEN: &str = "cli-token-0123456789abcdef";
 
 fn rotor(args: &[&str]) -> Output {
     Command::new(&binaries().rotor)
@@ -78,12 +78,25 @@ fn submit_wait_and_show_against_a_running_coordinator() {
     let designs: Vec<DesignView> = serde_json::from_value(v["designs"].clone()).unwrap();
     assert_eq!(designs.len(), 8);
 
-    let out = rotor(&["show", "--server", &server.url, "--study", &id, "--json"]);
+    // Reads need the token too (the coordinator's default).
+    let out = rotor(&["show", "--server", &server.url, "--study", &id]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("401"), "{}", text(&out.stderr));
+    let out = rotor(&[
+        "show",
+        "--server",
+        &server.url,
+        "--token",
+        TOKEN,
+        "--study",
+        &id,
+        "--json",
+    ]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let shown: Vec<DesignView> = serde_json::from_value(v["designs"].clone()).unwrap();
     assert_eq!(fingerprint(&shown), fingerprint(&designs));
-    let out = rotor(&["show", "--server", &server.url]);
+    let out = rotor(&["show", "--server", &server.url, "--token", TOKEN]);
     assert!(text(&out.stdout).contains(&id), "{}", text(&out.stdout));
 
     // `plot` from the coordinator: an external analysis has no built-in
@@ -93,6 +106,8 @@ fn submit_wait_and_show_against_a_running_coordinator() {
         "plot",
         "--server",
         &server.url,
+        "--token",
+        TOKEN,
         "--study",
         &id,
         "--out",

@@ -9,7 +9,7 @@ use rotor_e2e::{
 };
 use std::time::Duration;
 
-const TOKEN: &str = "e2e-token";
+const TOKEN: &str = "e2e-token-0123456789abcdef";
 
 fn submit(client: &Client) -> String {
     client.create_study(&analytic_study(10)).unwrap().id

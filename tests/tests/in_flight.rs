@@ -9,7 +9,7 @@ use rotor_e2e::{Server, analytic_study, fingerprint, wait_over};
 use std::collections::BTreeMap;
 use std::time::Duration;
 
-const TOKEN: &str = "in-flight";
+const TOKEN: &str = "in-flight-0123456789abcdef";
 
 fn spec() -> rotor_api::StudySpec {
     let mut s = analytic_study(9);

@@ -7,7 +7,7 @@ use rotor_api::client::Client;
 use rotor_e2e::{Server, Worker, analytic_study, wait_over, wait_until, write_worker_config};
 use std::time::Duration;
 
-const TOKEN: &str = "lease-token";
+const TOKEN: &str = "lease-token-0123456789abcdef";
 
 fn metric(client: &Client, name: &str) -> f64 {
     let text = client.get_text("/metrics").unwrap();

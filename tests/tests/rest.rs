@@ -6,7 +6,7 @@ use rotor_api::client::Client;
 use rotor_e2e::{Server, Worker, analytic_study, case1, wait_over, write_worker_config};
 use std::time::Duration;
 
-const TOKEN: &str = "rest-token";
+const TOKEN: &str = "rest-token-0123456789abcdef";
 
 #[test]
 fn studies_run_side_by_side_and_report_everything() {

@@ -180,8 +180,8 @@ fn check_show_and_plot(db: &Path, dir: &Path) {
 fn rest_refuses_a_bad_sweep_and_lists_a_good_ones_designs() {
     use rotor_api::client::{Client, ClientError};
     let dir = tempfile::tempdir().unwrap();
-    let server = rotor_e2e::Server::start(&dir.path().join("rest.db"), "tok", &[]);
-    let client = Client::new(&server.url, Some("tok".into()));
+    let server = rotor_e2e::Server::start(&dir.path().join("rest.db"), "tok-0123456789abcdef", &[]);
+    let client = Client::new(&server.url, Some("tok-0123456789abcdef".into()));
     let study = write_study(dir.path());
     let spec =
         rotor_api::StudySpec::from_toml_str(&std::fs::read_to_string(&study).unwrap()).unwrap();

@@ -35,8 +35,12 @@ struct Args {
     /// Bearer token (else the config file's, else env ROTOR_TOKEN).
     #[arg(long)]
     token: Option<String>,
-    /// Require the token on read endpoints too.
+    /// Open the read endpoints to anyone who reaches the port (default: they need
+    /// a token with the reader role).
     #[arg(long)]
+    open_reads: bool,
+    /// Reads need a token (the default now; kept for old scripts).
+    #[arg(long, hide = true)]
     auth_reads: bool,
     /// Lease duration in milliseconds.
     #[arg(long)]
@@ -100,7 +104,10 @@ async fn main() -> anyhow::Result<()> {
     if a.token.is_some() {
         cfg.token = a.token;
     }
-    cfg.auth_reads |= a.auth_reads;
+    cfg.open_reads |= a.open_reads;
+    if a.auth_reads {
+        cfg.open_reads = false;
+    }
     if let Some(v) = a.lease_ttl_ms {
         cfg.lease_ttl_ms = v;
     }

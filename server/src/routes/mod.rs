@@ -22,13 +22,98 @@ use utoipa_axum::routes;
 use crate::scheduler::Scheduler;
 use error::ApiError;
 
+/// What a bearer token may do. Each route group needs one role: the worker
+/// protocol `Worker`, creating and cancelling studies `Submitter`, reading studies
+/// `Reader` (unless reads are open).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    Worker,
+    Submitter,
+    Reader,
+}
+
+/// The tokens the coordinator accepts, each with its roles.
+#[derive(Debug, Clone, Default)]
+pub struct Tokens(Vec<(String, Vec<Role>)>);
+
+impl Tokens {
+    /// The shortest token accepted (characters).
+    pub const MIN_LEN: usize = 16;
+
+    /// The main token (every role) and the optional per-role tokens: a submitter
+    /// also reads. Each must be at least [`Self::MIN_LEN`] characters without
+    /// whitespace, and all must differ.
+    pub fn new(
+        main: &str,
+        worker: Option<&str>,
+        submitter: Option<&str>,
+        reader: Option<&str>,
+    ) -> Result<Self, String> {
+        let mut out = Vec::new();
+        for (name, t, roles) in [
+            (
+                "token",
+                Some(main),
+                vec![Role::Worker, Role::Submitter, Role::Reader],
+            ),
+            ("worker_token", worker, vec![Role::Worker]),
+            (
+                "submitter_token",
+                submitter,
+                vec![Role::Submitter, Role::Reader],
+            ),
+            ("reader_token", reader, vec![Role::Reader]),
+        ] {
+            let Some(t) = t else { continue };
+            let n = t.chars().count();
+            if t.trim().is_empty() {
+                return Err(format!(
+                    "{name}: blank; give a random string of at least {} characters, e.g. `openssl rand -hex 24`",
+                    Self::MIN_LEN
+                ));
+            }
+            if t.chars().any(char::is_whitespace) {
+                return Err(format!(
+                    "{name}: contains whitespace; a bearer token is one word"
+                ));
+            }
+            if n < Self::MIN_LEN {
+                return Err(format!(
+                    "{name}: {n} characters, fewer than {}; give a random string, e.g. `openssl rand -hex 24`",
+                    Self::MIN_LEN
+                ));
+            }
+            if out.iter().any(|(o, _): &(String, Vec<Role>)| o == t) {
+                return Err(format!(
+                    "{name}: the same as another token; give each role its own"
+                ));
+            }
+            out.push((t.to_string(), roles));
+        }
+        Ok(Self(out))
+    }
+
+    /// The roles of the presented token (empty if it is none of ours); compares
+    /// every token in constant time.
+    fn roles(&self, presented: &str) -> Vec<Role> {
+        let mut roles = Vec::new();
+        for (t, r) in &self.0 {
+            if token_ok(presented.as_bytes(), t.as_bytes()) {
+                roles.extend_from_slice(r);
+            }
+        }
+        roles
+    }
+}
+
 /// What every handler shares.
 pub struct App {
     pub sched: Arc<Scheduler>,
-    /// The bearer token of worker and mutating endpoints.
-    pub token: String,
-    /// Whether read endpoints need the token too.
-    pub auth_reads: bool,
+    /// The accepted tokens and their roles.
+    pub tokens: Tokens,
+    /// Whether read endpoints are open (`--open-reads`); else they need a token
+    /// with the `Reader` role.
+    pub open_reads: bool,
     /// Body limit of the worker protocol (job results).
     pub max_result_bytes: usize,
 }
@@ -62,17 +147,43 @@ fn token_ok(presented: &[u8], ours: &[u8]) -> bool {
             == 0
 }
 
-async fn require_token(State(app): State<Arc<App>>, req: Request, next: Next) -> Response {
-    let presented = req
-        .headers()
-        .get(header::AUTHORIZATION)
-        .and_then(|v| v.to_str().ok())
-        .and_then(|v| v.strip_prefix("Bearer "));
-    match presented {
-        None => ApiError::unauthorized("missing bearer token: send Authorization: Bearer <token>")
-            .into_response(),
-        Some(t) if token_ok(t.trim().as_bytes(), app.token.as_bytes()) => next.run(req).await,
-        Some(_) => ApiError::unauthorized("wrong bearer token").into_response(),
+/// The token of an `Authorization: Bearer <token>` header (the scheme is
+/// case-insensitive, RFC 9110 §11.1).
+fn bearer(req: &Request) -> Option<&str> {
+    let v = req.headers().get(header::AUTHORIZATION)?.to_str().ok()?;
+    let (scheme, token) = v.trim().split_once(char::is_whitespace)?;
+    scheme
+        .eq_ignore_ascii_case("bearer")
+        .then(|| token.trim())
+        .filter(|t| !t.is_empty())
+}
+
+async fn require_role(
+    State((app, role)): State<(Arc<App>, Role)>,
+    req: Request,
+    next: Next,
+) -> Response {
+    let Some(t) = bearer(&req) else {
+        return ApiError::unauthorized("missing bearer token: send Authorization: Bearer <token>")
+            .into_response();
+    };
+    let roles = app.tokens.roles(t);
+    if roles.contains(&role) {
+        next.run(req).await
+    } else if roles.is_empty() {
+        ApiError::unauthorized("wrong bearer token").into_response()
+    } else {
+        let need = match role {
+            Role::Worker => "worker",
+            Role::Submitter => "submitter",
+            Role::Reader => "reader",
+        };
+        ApiError::new(
+            StatusCode::FORBIDDEN,
+            "forbidden",
+            format!("this token does not have the {need} role this endpoint needs"),
+        )
+        .into_response()
     }
 }
 
@@ -90,11 +201,11 @@ async fn method_not_allowed() -> ApiError {
 
 /// The routes and their OpenAPI document, before state and layers.
 pub fn api_routes(app: &Arc<App>) -> (Router<Arc<App>>, utoipa::openapi::OpenApi) {
-    let auth = middleware::from_fn_with_state(app.clone(), require_token);
+    let auth = |role| middleware::from_fn_with_state((app.clone(), role), require_role);
     let writes = OpenApiRouter::new()
         .routes(routes!(studies::create))
         .routes(routes!(studies::cancel))
-        .route_layer(auth.clone());
+        .route_layer(auth(Role::Submitter));
     // Job results carry analysis outputs (a trim's periodic response), so the worker
     // protocol has its own, larger body limit.
     let worker = OpenApiRouter::new()
@@ -104,7 +215,7 @@ pub fn api_routes(app: &Arc<App>) -> (Router<Arc<App>>, utoipa::openapi::OpenApi
         .routes(routes!(workers::complete_batch))
         .routes(routes!(workers::fail))
         .route_layer(DefaultBodyLimit::max(app.max_result_bytes))
-        .route_layer(auth.clone());
+        .route_layer(auth(Role::Worker));
     let mut reads = OpenApiRouter::new()
         .routes(routes!(studies::list))
         .routes(routes!(studies::get))
@@ -112,8 +223,8 @@ pub fn api_routes(app: &Arc<App>) -> (Router<Arc<App>>, utoipa::openapi::OpenApi
         .routes(routes!(studies::get_design))
         .routes(routes!(studies::iterations))
         .routes(routes!(studies::export));
-    if app.auth_reads {
-        reads = reads.route_layer(auth);
+    if !app.open_reads {
+        reads = reads.route_layer(auth(Role::Reader));
     }
     let ops = OpenApiRouter::new()
         .routes(routes!(ops::healthz))

@@ -25,7 +25,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
-const TOKEN: &str = "bench";
+const TOKEN: &str = "bench-0123456789abcdef";
 const PER_STUDY: usize = 50;
 
 fn study(k: usize) -> rotor_api::StudySpec {
