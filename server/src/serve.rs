@@ -43,6 +43,29 @@ pub struct ConnectionLimits {
     pub body_timeout: Duration,
     /// On shutdown, how long requests in flight may take to finish.
     pub drain_timeout: Duration,
+    /// The largest body any route takes (bytes): a request declaring more in its
+    /// `Content-Length` is answered 413 at once, without waiting for the body.
+    pub max_content_length: u64,
+}
+
+/// 413 before the body is read: the declared length exceeds every route's limit.
+fn too_large(declared: u64, max: u64) -> axum::response::Response {
+    let body = serde_json::json!({"error": {
+        "code": "payload_too_large",
+        "message": format!("the request declares {declared} bytes; no endpoint takes more than {max}"),
+        "field": "Content-Length",
+    }});
+    let mut r = axum::response::Response::new(axum::body::Body::from(body.to_string()));
+    *r.status_mut() = axum::http::StatusCode::PAYLOAD_TOO_LARGE;
+    r.headers_mut().insert(
+        axum::http::header::CONTENT_TYPE,
+        axum::http::HeaderValue::from_static("application/json"),
+    );
+    r.headers_mut().insert(
+        axum::http::header::CONNECTION,
+        axum::http::HeaderValue::from_static("close"),
+    );
+    r
 }
 
 /// One open connection, as the accept loop sees it.
@@ -155,6 +178,7 @@ pub async fn serve(
         .header_read_timeout(limits.header_timeout)
         .keep_alive(true);
     let max = limits.max_connections.max(1);
+    let max_content_length = limits.max_content_length;
     tokio::pin!(shutdown);
     let mut next_id = 0u64;
     loop {
@@ -205,8 +229,17 @@ pub async fn serve(
                 let busy = busy.clone();
                 let last = last_active_ms.clone();
                 busy.fetch_add(1, Ordering::AcqRel);
+                let declared = req
+                    .headers()
+                    .get(axum::http::header::CONTENT_LENGTH)
+                    .and_then(|v| v.to_str().ok())
+                    .and_then(|v| v.parse::<u64>().ok())
+                    .filter(|&n| n > max_content_length);
                 async move {
-                    let answer = router.oneshot(req.map(axum::body::Body::new)).await;
+                    let answer = match declared {
+                        Some(n) => Ok(too_large(n, max_content_length)),
+                        None => router.oneshot(req.map(axum::body::Body::new)).await,
+                    };
                     last.store(epoch.elapsed().as_millis() as u64, Ordering::Release);
                     busy.fetch_sub(1, Ordering::AcqRel);
                     answer

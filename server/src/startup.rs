@@ -96,6 +96,7 @@ impl ServerConfig {
             header_timeout: Duration::from_millis(self.header_timeout_ms.max(1)),
             body_timeout: Duration::from_millis(self.body_timeout_ms.max(1)),
             drain_timeout: Duration::from_secs(10),
+            max_content_length: self.max_body_bytes.max(self.max_result_bytes) as u64,
         }
     }
 
