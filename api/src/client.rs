@@ -57,6 +57,21 @@ impl ClientError {
     }
 }
 
+/// A key no other submission uses: this process, the time and a counter.
+fn fresh_key() -> String {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static N: AtomicU64 = AtomicU64::new(0);
+    let t = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_nanos())
+        .unwrap_or_default();
+    format!(
+        "rotor-{:x}-{t:x}-{:x}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::Relaxed)
+    )
+}
+
 /// The coordinator's client.
 #[derive(Clone)]
 pub struct Client {
@@ -170,10 +185,42 @@ impl Client {
         }
     }
 
-    /// Submits a study; returns its status (with its id).
+    /// Submits a study; returns its status (with its id). The request carries a
+    /// fresh `Idempotency-Key` and is retried with it (up to 4 attempts) when the
+    /// coordinator cannot be reached or answers 503/507: a retry after a lost
+    /// answer returns the study the first attempt created, never a duplicate.
     pub fn create_study(&self, spec: &StudySpec) -> Result<StudySummary, ClientError> {
-        self.post("/v1/studies", spec)?
-            .ok_or_else(|| ClientError::Decode("empty answer".into()))
+        let key = fresh_key();
+        let mut attempt = 0;
+        loop {
+            attempt += 1;
+            match self.create_study_with_key(spec, &key) {
+                Err(e)
+                    if attempt < 4
+                        && (e.is_transport() || matches!(e.status(), Some(503 | 507))) =>
+                {
+                    std::thread::sleep(Duration::from_millis(200 * attempt));
+                }
+                r => return r,
+            }
+        }
+    }
+
+    /// Submits a study under the caller's `Idempotency-Key` (200 with the earlier
+    /// study if the key was used before with the same spec; 409 with another).
+    pub fn create_study_with_key(
+        &self,
+        spec: &StudySpec,
+        key: &str,
+    ) -> Result<StudySummary, ClientError> {
+        let text = serde_json::to_string(spec).map_err(|e| ClientError::Decode(e.to_string()))?;
+        let r = self
+            .auth(self.agent.post(self.url("/v1/studies")))
+            .header("Content-Type", "application/json")
+            .header("Idempotency-Key", key)
+            .send(&text);
+        let t = Self::answer(r)?.ok_or_else(|| ClientError::Decode("empty answer".into()))?;
+        serde_json::from_str(&t).map_err(|e| ClientError::Decode(e.to_string()))
     }
 
     /// A study's status.

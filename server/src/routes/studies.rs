@@ -61,33 +61,58 @@ async fn study(
 
 /// Create a study from a JSON study spec (the same shape as a study file).
 #[utoipa::path(post, path = "/v1/studies", tag = "studies",
+    params(("Idempotency-Key" = Option<String>, Header, description = "1-200 visible ASCII characters: a retry with the same key and body returns the study the first request created (200) instead of a new one; the same key with another body is 409")),
     request_body(content = StudySpec, description = "A study specification (the shape of a study file)", content_type = "application/json"),
     responses((status = 201, description = "the new study", body = StudySummary),
-        (status = 400, description = "malformed JSON", body = ErrorBody),
+        (status = 200, description = "the study created before with this Idempotency-Key and body", body = StudySummary),
+        (status = 400, description = "malformed JSON or Idempotency-Key", body = ErrorBody),
         (status = 401, description = "missing or wrong bearer token", body = ErrorBody),
+        (status = 403, description = "the token lacks the submitter role", body = ErrorBody),
+        (status = 409, description = "the Idempotency-Key was used with another body", body = ErrorBody),
         (status = 413, description = "body too large", body = ErrorBody),
         (status = 422, description = "invalid study, field named", body = ErrorBody),
         (status = 500, description = "internal error", body = ErrorBody)),
     security(("bearer" = [])))]
 pub async fn create(
     State(app): State<Arc<App>>,
+    headers: axum::http::HeaderMap,
     RawBody(body): RawBody,
 ) -> Result<Response, ApiError> {
+    let key = idempotency_key(&headers)?;
     // Malformed JSON is a 400; JSON that is not a valid study is a 422 naming the field.
     super::error::parse_json::<serde::de::IgnoredAny>(&body)?;
     let text =
         std::str::from_utf8(&body).map_err(|_| ApiError::bad_request("the body is not UTF-8"))?;
     let spec = StudySpec::from_json_str(text)?;
-    let id = app.sched.create_study(spec).await?;
+    let (id, created) = app.sched.create_study_keyed(spec, key.as_deref()).await?;
     let mut c = app.sched.store().read().await?;
     let (st, spec) = study(&app, &mut c, &id.0).await?;
     let s = summary(&app, &mut c, &st, &spec).await?;
     Ok((
-        StatusCode::CREATED,
+        if created {
+            StatusCode::CREATED
+        } else {
+            StatusCode::OK
+        },
         [(header::LOCATION, format!("/v1/studies/{}", id.0))],
         Json(s),
     )
         .into_response())
+}
+
+/// The `Idempotency-Key` header: 1 to 200 visible ASCII characters.
+fn idempotency_key(headers: &axum::http::HeaderMap) -> Result<Option<String>, ApiError> {
+    let Some(v) = headers.get("idempotency-key") else {
+        return Ok(None);
+    };
+    let k = v.to_str().ok().map(str::trim).unwrap_or_default();
+    if k.is_empty() || k.len() > 200 || !k.bytes().all(|b| b.is_ascii_graphic()) {
+        return Err(ApiError::bad_request(
+            "Idempotency-Key: give 1 to 200 visible ASCII characters (e.g. a UUID)",
+        )
+        .with_field("Idempotency-Key"));
+    }
+    Ok(Some(k.to_string()))
 }
 
 /// Every study, oldest first.

@@ -166,20 +166,44 @@ impl Scheduler {
     /// Creates a study from a validated spec and proposes its first designs (in the
     /// same transaction).
     pub async fn create_study(&self, spec: StudySpec) -> Result<StudyId, SchedError> {
+        Ok(self.create_study_keyed(spec, None).await?.0)
+    }
+
+    /// Creates a study, or, when `key` names one created before with the same
+    /// spec, returns that one (`false`: not created now). The same key with
+    /// another spec is a conflict.
+    pub async fn create_study_keyed(
+        &self,
+        spec: StudySpec,
+        key: Option<&str>,
+    ) -> Result<(StudyId, bool), SchedError> {
         let id = uuid::Uuid::new_v4().simple().to_string();
         let problem = study_problem::problem(&spec);
         let problem_json = serde_json::to_string(&problem)?;
+        let spec_json = serde_json::to_string(&spec)?;
         let now = now_ms();
         let _w = self.write_lock.lock().await;
         let mut tx = self.store.write().await?;
+        if let Some(k) = key
+            && let Some((existing, stored)) = studies::by_idempotency_key(&mut tx, k).await?
+        {
+            return if stored == spec_json {
+                Ok((StudyId(existing), false))
+            } else {
+                Err(SchedError::Conflict(format!(
+                    "Idempotency-Key {k:?} was used for study {existing} with another body; use a new key for a new study"
+                )))
+            };
+        }
         let mut fx = Effects::default();
         studies::insert(
             &mut tx,
             &id,
             &spec.name,
-            &serde_json::to_string(&spec)?,
+            &spec_json,
             &problem_json,
             now,
+            key,
         )
         .await?;
         let spec = Arc::new(spec);
@@ -209,7 +233,7 @@ impl Scheduler {
         tx.commit().await?;
         self.apply(fx);
         tracing::info!(study = %id, "study created");
-        Ok(StudyId(id))
+        Ok((StudyId(id), true))
     }
 
     /// Cancels a running study: its unfinished jobs and pending designs are cancelled.

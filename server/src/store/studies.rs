@@ -34,20 +34,34 @@ pub async fn insert(
     spec: &str,
     problem: &str,
     now_ms: i64,
+    idempotency_key: Option<&str>,
 ) -> Result<(), StoreError> {
     sqlx::query(
-        "INSERT INTO studies (id, seq, name, spec, problem, state, phase, created_ms, updated_ms) \
+        "INSERT INTO studies (id, seq, name, spec, problem, state, phase, created_ms, updated_ms, \
+         idempotency_key) \
          VALUES (?1, (SELECT COALESCE(MAX(seq), 0) + 1 FROM studies), ?2, ?3, ?4, 'running', \
-         'starting_set', ?5, ?5)",
+         'starting_set', ?5, ?5, ?6)",
     )
     .bind(id)
     .bind(name)
     .bind(spec)
     .bind(problem)
     .bind(now_ms)
+    .bind(idempotency_key)
     .execute(c)
     .await?;
     Ok(())
+}
+
+/// The id and stored spec of the study created with `key`, if any.
+pub async fn by_idempotency_key(
+    c: &mut Conn,
+    key: &str,
+) -> Result<Option<(String, String)>, StoreError> {
+    sqlx::query_as("SELECT id, spec FROM studies WHERE idempotency_key = ?1")
+        .bind(key)
+        .fetch_optional(c)
+        .await
 }
 
 /// The study `id`.

@@ -4,9 +4,8 @@
 //! `--study`, the list of studies and the designs of the newest.
 
 use anyhow::Context;
-use rotor_api::StudySpec;
 use rotor_api::client::Client;
-use rotor_api::views::{DesignView, StudySummary};
+use rotor_api::views::{ExportView, StudySummary};
 
 use crate::local::Source;
 use crate::table::print_table;
@@ -75,11 +74,9 @@ fn print(a: &ShowArgs, client: &Client, source: &str) -> anyhow::Result<()> {
                 .unwrap_or_else(|| "-".into())
         );
     }
-    let spec: StudySpec =
-        serde_json::from_value(v["spec"].clone()).context("the stored spec does not parse")?;
-    let designs: Vec<DesignView> =
-        serde_json::from_value(v["designs"].clone()).context("the stored designs do not parse")?;
-    println!("\nstudy {id} ({}):", spec.name);
-    print_table(&spec, &designs);
+    let export: ExportView =
+        serde_json::from_value(v).context("the study's export does not parse")?;
+    println!("\nstudy {id} ({}):", export.spec.name);
+    print_table(&export.spec, &export.designs);
     Ok(())
 }
