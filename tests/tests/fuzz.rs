@@ -90,9 +90,9 @@ fn mangle(rng: &mut Rng, v: &serde_json::Value, depth: usize) -> serde_json::Val
     }
 }
 
-/// Sends raw bytes; returns the status code, or panics on a reset or a broken
-/// answer.
-fn send(addr: &str, request: &[u8], what: &str) -> u16 {
+/// Sends raw bytes; returns the status code and the body, or panics on a reset
+/// or a broken answer.
+fn send(addr: &str, request: &[u8], what: &str) -> (u16, String) {
     let mut s = TcpStream::connect(addr).unwrap();
     s.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
     // The server may answer (e.g. 413, 431) and close before the whole request is
@@ -107,7 +107,12 @@ fn send(addr: &str, request: &[u8], what: &str) -> u16 {
         Err(e) => panic!("{what}: no answer ({e})"),
     }
     let text = String::from_utf8_lossy(&out);
-    text.strip_prefix("HTTP/1.1 ")
+    let body = text
+        .split_once("\r\n\r\n")
+        .map(|(_, b)| b.to_string())
+        .unwrap_or_default();
+    let status = text
+        .strip_prefix("HTTP/1.1 ")
         .and_then(|t| t.get(..3))
         .and_then(|c| c.parse().ok())
         .unwrap_or_else(|| {
@@ -115,7 +120,8 @@ fn send(addr: &str, request: &[u8], what: &str) -> u16 {
                 "{what}: not an HTTP answer: {:?}",
                 &text[..text.len().min(200)]
             )
-        })
+        });
+    (status, body)
 }
 
 #[test]
@@ -266,7 +272,15 @@ fn generated_hostile_requests_get_no_5xx_and_change_nothing_stored() {
             &path[..path.len().min(80)]
         );
         let t0 = std::time::Instant::now();
-        let status = send(&addr, &bytes, &what);
+        let (status, body) = send(&addr, &bytes, &what);
+        // Every error the coordinator produces is its JSON error body; only
+        // hyper's own refusals of an oversized head (414, 431) come before it.
+        if status >= 400 && !matches!(status, 414 | 431) && method != "HEAD" {
+            let v: serde_json::Value = serde_json::from_str(&body).unwrap_or_else(|e| {
+                panic!("{what}: {status} with a non-JSON body ({e}): {body:?}")
+            });
+            assert!(v["error"]["code"].is_string(), "{what}: {status} {body}");
+        }
         let took = t0.elapsed();
         if took > slowest.0 {
             slowest = (took, what.clone());
