@@ -250,6 +250,30 @@ impl Drop for Server {
     }
 }
 
+/// xorshift64*: a small seeded generator for the fault tests (kill moments,
+/// generated requests): enough to draw, reproducibly, from a seed.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+
+    /// A number in 0..n.
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next_u64() % n as u64) as usize
+    }
+
+    /// One of `xs`.
+    pub fn pick<'a, T>(&mut self, xs: &'a [T]) -> &'a T {
+        &xs[self.below(xs.len())]
+    }
+}
+
 /// Raises this process's open-file soft limit to its hard limit (a test that
 /// holds thousands of sockets); returns the new soft limit.
 pub fn raise_open_file_limit() -> u64 {

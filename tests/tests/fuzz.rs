@@ -8,29 +8,12 @@
 //! and the stored study is unchanged afterwards.
 
 use rotor_api::client::Client;
-use rotor_e2e::{Server, analytic_study, fingerprint};
+use rotor_e2e::{Rng, Server, analytic_study, fingerprint};
 use std::io::{Read, Write};
 use std::net::TcpStream;
 use std::time::Duration;
 
 const TOKEN: &str = "fuzz-token-0123456789";
-
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-    fn pick<'a, T>(&mut self, xs: &'a [T]) -> &'a T {
-        &xs[self.below(xs.len())]
-    }
-}
 
 /// A JSON value mangled: a field dropped, retyped or inflated, recursively.
 fn mangle(rng: &mut Rng, v: &serde_json::Value, depth: usize) -> serde_json::Value {
@@ -248,7 +231,7 @@ fn generated_hostile_requests_get_no_5xx_and_change_nothing_stored() {
         };
         let body: Vec<u8> = match rng.below(8) {
             0 => Vec::new(),
-            1 => (0..rng.below(300)).map(|_| rng.next() as u8).collect(),
+            1 => (0..rng.below(300)).map(|_| rng.next_u64() as u8).collect(),
             2 => b"{\"name\": ".to_vec(),
             3 => "[".repeat(5000).into_bytes(),
             _ => serde_json::to_vec(&mangle(&mut rng, base, 0)).unwrap(),

@@ -11,27 +11,12 @@
 
 use rotor_api::client::Client;
 use rotor_e2e::{
-    Server, Worker, analytic_study, binaries, fingerprint, wait_over, write_worker_config,
+    Rng, Server, Worker, analytic_study, binaries, fingerprint, wait_over, write_worker_config,
 };
 use std::path::Path;
 use std::time::{Duration, Instant};
 
 const TOKEN: &str = "kill-trials-token";
-
-/// xorshift64*: a small seeded generator, enough to pick moments and targets.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    fn below(&mut self, n: u64) -> u64 {
-        self.next() % n
-    }
-}
 
 #[derive(Debug, Clone, Copy)]
 enum Target {
@@ -108,7 +93,7 @@ fn seeded_sigkills_leave_the_designs_bit_identical() {
         let id = client.create_study(&spec).unwrap().id;
         let mut moments = Vec::new();
         for _ in 0..kills {
-            let at = Duration::from_millis(50 + rng.below(900));
+            let at = Duration::from_millis(50 + rng.below(900) as u64);
             moments.push(at);
             let t0 = Instant::now();
             while t0.elapsed() < at {
