@@ -4,6 +4,7 @@
   study.py submit URL SPEC.json          -> prints the new study's id
   study.py wait URL ID [--evaluated N]   -> waits until the study is over (or has N
                                             evaluated designs); prints its state
+  study.py status URL ID                 -> prints "STATE DESIGNS_EVALUATED"
   study.py designs URL ID OUT.json       -> writes the study's designs
   study.py same A.json B.json            -> exit 0 iff the two design lists are equal
                                             (index, phase, state, variables, objective,
@@ -49,6 +50,9 @@ def main(argv):
             time.sleep(0.5)
         print("timed out", file=sys.stderr)
         return 1
+    elif cmd == "status":
+        s = call(argv[2], "/v1/studies/" + argv[3])
+        print(s["state"], s["designs_evaluated"])
     elif cmd == "designs":
         json.dump(call(argv[2], "/v1/studies/%s/designs" % argv[3]), open(argv[4], "w"))
     elif cmd == "same":

@@ -222,6 +222,7 @@ pub async fn serve(
                 evicted: false,
             },
         );
+        let conn_busy = busy.clone();
         let service = {
             let router = router.clone();
             hyper::service::service_fn(move |req: hyper::Request<hyper::body::Incoming>| {
@@ -250,10 +251,6 @@ pub async fn serve(
         let registry = registry.clone();
         let freed = freed.clone();
         let mut stop_rx = stop_rx.clone();
-        let entry_busy = lock(&registry)
-            .get(&id)
-            .map(|e| e.busy.clone())
-            .expect("just inserted");
         tokio::spawn(async move {
             tokio::pin!(conn);
             let mut closing = false;
@@ -266,7 +263,7 @@ pub async fn serve(
                         break;
                     }
                     () = close.notified(), if !closing => {
-                        if entry_busy.load(Ordering::Acquire) == 0 {
+                        if conn_busy.load(Ordering::Acquire) == 0 {
                             break; // idle: drop it, closing the socket
                         }
                         conn.as_mut().graceful_shutdown();

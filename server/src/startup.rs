@@ -83,13 +83,8 @@ impl ServerConfig {
     /// this process's open-file limit.
     pub fn connection_limits(&self) -> crate::serve::ConnectionLimits {
         let max_connections = self.max_connections.unwrap_or_else(|| {
-            let mut lim = libc::rlimit {
-                rlim_cur: 1024,
-                rlim_max: 1024,
-            };
-            // SAFETY: getrlimit with a valid resource and a live rlimit.
-            unsafe { libc::getrlimit(libc::RLIMIT_NOFILE, &mut lim) };
-            (lim.rlim_cur.saturating_sub(64) as usize).clamp(16, 16_384)
+            let soft = open_file_limit().map_or(1024, |l| l.rlim_cur);
+            (soft.saturating_sub(64) as usize).clamp(16, 16_384)
         });
         crate::serve::ConnectionLimits {
             max_connections,
@@ -294,21 +289,28 @@ mod tests {
     }
 }
 
+/// This process's open-file limits (soft `rlim_cur`, hard `rlim_max`).
+fn open_file_limit() -> std::io::Result<libc::rlimit> {
+    let mut lim = libc::rlimit {
+        rlim_cur: 0,
+        rlim_max: 0,
+    };
+    // SAFETY: getrlimit with a valid resource and a pointer to a live rlimit.
+    if unsafe { libc::getrlimit(libc::RLIMIT_NOFILE, &mut lim) } != 0 {
+        return Err(std::io::Error::last_os_error());
+    }
+    Ok(lim)
+}
+
 /// Raises this process's open-file soft limit to its hard limit and returns the
 /// new soft limit: every connection holds a descriptor, and the usual soft limit
 /// (1024, systemd's default) is reached by a few hundred idle clients and workers.
 /// The systemd unit sets the hard limit (`LimitNOFILE`).
 pub fn raise_open_file_limit() -> std::io::Result<u64> {
-    let mut lim = libc::rlimit {
-        rlim_cur: 0,
-        rlim_max: 0,
-    };
-    // SAFETY: getrlimit/setrlimit with a valid resource and a pointer to a live,
+    let mut lim = open_file_limit()?;
+    // SAFETY: setrlimit with a valid resource and a pointer to a live,
     // initialized rlimit.
     unsafe {
-        if libc::getrlimit(libc::RLIMIT_NOFILE, &mut lim) != 0 {
-            return Err(std::io::Error::last_os_error());
-        }
         if lim.rlim_cur < lim.rlim_max {
             let raised = libc::rlimit {
                 rlim_cur: lim.rlim_max,
@@ -328,12 +330,7 @@ mod limit_tests {
     #[test]
     fn the_soft_limit_becomes_the_hard_limit() {
         let n = super::raise_open_file_limit().unwrap();
-        let mut lim = libc::rlimit {
-            rlim_cur: 0,
-            rlim_max: 0,
-        };
-        // SAFETY: as above.
-        assert_eq!(unsafe { libc::getrlimit(libc::RLIMIT_NOFILE, &mut lim) }, 0);
+        let lim = super::open_file_limit().unwrap();
         assert_eq!(lim.rlim_cur, lim.rlim_max);
         assert_eq!(n, lim.rlim_cur);
     }

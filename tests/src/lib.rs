@@ -193,7 +193,20 @@ impl Server {
     /// The same with its open-file limit (soft and hard) set to `nofile`, as
     /// `ulimit -n` would.
     pub fn start_limited(db: &Path, token: &str, args: &[&str], nofile: Option<u64>) -> Server {
+        Self::start_with(db, token, args, nofile, &[])
+    }
+
+    /// The general form: an open-file limit (soft and hard) and extra environment
+    /// variables (e.g. per-role tokens).
+    pub fn start_with(
+        db: &Path,
+        token: &str,
+        args: &[&str],
+        nofile: Option<u64>,
+        env: &[(&str, &str)],
+    ) -> Server {
         let mut cmd = Command::new(&binaries().server);
+        cmd.envs(env.iter().copied());
         if let Some(n) = nofile {
             use std::os::unix::process::CommandExt as _;
             // SAFETY: setrlimit is async-signal-safe; the closure touches no
@@ -272,6 +285,64 @@ impl Rng {
     pub fn pick<'a, T>(&mut self, xs: &'a [T]) -> &'a T {
         &xs[self.below(xs.len())]
     }
+}
+
+/// A metric of the coordinator's `/metrics` (0 when absent).
+pub fn metric(client: &Client, name: &str) -> f64 {
+    let text = client.get_text("/metrics").unwrap();
+    text.lines()
+        .find_map(|l| l.strip_prefix(name)?.trim().parse().ok())
+        .unwrap_or(0.0)
+}
+
+/// The designs of `spec` run undisturbed: a coordinator on `dir/ref.db`, one
+/// worker with two slots and the analytic analysis's flags `worker_args`.
+pub fn reference_run(
+    dir: &Path,
+    token: &str,
+    spec: &StudySpec,
+    worker_args: &[&str],
+) -> Vec<String> {
+    let server = Server::start(&dir.join("ref.db"), token, &[]);
+    let ref_dir = dir.join("ref");
+    std::fs::create_dir_all(&ref_dir).unwrap();
+    let cfg = write_worker_config(&ref_dir, worker_args);
+    let _w = Worker::start(&server.url, token, &cfg, 2);
+    let client = Client::new(&server.url, Some(token.into()));
+    let id = client.create_study(spec).unwrap().id;
+    let s = wait_over(&client, &id, Duration::from_secs(120));
+    assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
+    fingerprint(&client.designs(&id).unwrap())
+}
+
+/// `rotor-server backup --db DB --to TO` (which also integrity-checks the copy).
+pub fn backup(db: &Path, to: &Path) -> std::process::Output {
+    Command::new(&binaries().server)
+        .arg("backup")
+        .arg("--db")
+        .arg(db)
+        .arg("--to")
+        .arg(to)
+        .env("RUST_LOG", "warn")
+        .output()
+        .unwrap()
+}
+
+/// Whether the tests that need root may run: true as root; false otherwise,
+/// unless `ROTOR_REQUIRE_ROOT_TESTS=1` (CI as root), which makes it a failure.
+/// `what` names what the test needs, for the messages.
+pub fn root_tests_allowed(what: &str) -> bool {
+    let required = std::env::var("ROTOR_REQUIRE_ROOT_TESTS").is_ok_and(|v| v == "1");
+    // SAFETY: geteuid has no preconditions.
+    let root = unsafe { libc::geteuid() } == 0;
+    assert!(
+        root || !required,
+        "ROTOR_REQUIRE_ROOT_TESTS=1 but not root: cannot {what}"
+    );
+    if !root {
+        eprintln!("skipped: needs root to {what} (ROTOR_REQUIRE_ROOT_TESTS=1 requires it)");
+    }
+    root
 }
 
 /// Raises this process's open-file soft limit to its hard limit (a test that

@@ -105,31 +105,19 @@ fn reads_need_a_token_by_default_and_the_scheme_is_case_insensitive() {
 #[test]
 fn each_role_reaches_its_own_routes() {
     let dir = tempfile::tempdir().unwrap();
-    let server = Server::start(&dir.path().join("r.db"), MAIN, &[]);
-    drop(server);
     // Per-role tokens through the environment, as a deployment gives them.
-    let mut child = std::process::Command::new(&binaries().server)
-        .arg("--db")
-        .arg(dir.path().join("r.db"))
-        .args(["--bind", "127.0.0.1:0", "--token", MAIN])
-        .env("ROTOR_WORKER_TOKEN", WORKER)
-        .env("ROTOR_SUBMITTER_TOKEN", SUBMITTER)
-        .env("ROTOR_READER_TOKEN", READER)
-        .env("RUST_LOG", "warn")
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    std::io::BufRead::read_line(
-        &mut std::io::BufReader::new(child.stdout.take().unwrap()),
-        &mut line,
-    )
-    .unwrap();
-    let url = line
-        .trim()
-        .strip_prefix("listening on ")
-        .unwrap()
-        .to_string();
+    let server = Server::start_with(
+        &dir.path().join("r.db"),
+        MAIN,
+        &[],
+        None,
+        &[
+            ("ROTOR_WORKER_TOKEN", WORKER),
+            ("ROTOR_SUBMITTER_TOKEN", SUBMITTER),
+            ("ROTOR_READER_TOKEN", READER),
+        ],
+    );
+    let url = server.url.clone();
     let spec = serde_json::to_string(&analytic_study(4)).unwrap();
     let lease = r#"{"worker_id":"w","kinds":["external"]}"#;
     let b = |t: &str| format!("Bearer {t}");
@@ -200,6 +188,4 @@ fn each_role_reaches_its_own_routes() {
             .len(),
         1
     );
-    let _ = child.kill();
-    let _ = child.wait();
 }

@@ -6,25 +6,13 @@
 
 use rotor_api::client::Client;
 use rotor_e2e::{
-    Server, Worker, analytic_study, binaries, fingerprint, wait_over, wait_until,
-    write_worker_config,
+    Server, Worker, analytic_study, backup, binaries, fingerprint, reference_run, wait_over,
+    wait_until, write_worker_config,
 };
 use std::process::Command;
 use std::time::{Duration, Instant};
 
 const TOKEN: &str = "deploy-ops-token";
-
-fn backup(db: &std::path::Path, to: &std::path::Path) -> std::process::Output {
-    Command::new(&binaries().server)
-        .arg("backup")
-        .arg("--db")
-        .arg(db)
-        .arg("--to")
-        .arg(to)
-        .env("RUST_LOG", "warn")
-        .output()
-        .unwrap()
-}
 
 #[test]
 fn a_study_resumed_from_a_backup_finishes_with_the_same_designs() {
@@ -32,18 +20,7 @@ fn a_study_resumed_from_a_backup_finishes_with_the_same_designs() {
     let spec = analytic_study(12);
 
     // The undisturbed run.
-    let straight = {
-        let server = Server::start(&dir.path().join("straight.db"), TOKEN, &[]);
-        let cfg = write_worker_config(dir.path(), &[]);
-        let _w = Worker::start(&server.url, TOKEN, &cfg, 2);
-        let client = Client::new(&server.url, Some(TOKEN.into()));
-        let id = client.create_study(&spec).unwrap().id;
-        assert_eq!(
-            wait_over(&client, &id, Duration::from_secs(120)).state,
-            rotor_api::StudyState::Finished
-        );
-        client.designs(&id).unwrap()
-    };
+    let straight = reference_run(dir.path(), TOKEN, &spec, &[]);
     assert_eq!(straight.len(), 12);
 
     // A slow run, copied while it runs (the worker keeps writing meanwhile).
@@ -93,10 +70,7 @@ fn a_study_resumed_from_a_backup_finishes_with_the_same_designs() {
         wait_over(&client, &id, Duration::from_secs(120)).state,
         rotor_api::StudyState::Finished
     );
-    assert_eq!(
-        fingerprint(&client.designs(&id).unwrap()),
-        fingerprint(&straight)
-    );
+    assert_eq!(fingerprint(&client.designs(&id).unwrap()), straight);
 }
 
 #[test]

@@ -9,8 +9,8 @@
 
 use rotor_api::client::Client;
 use rotor_e2e::{
-    Server, Worker, analytic_study, binaries, fingerprint, wait_over, wait_until,
-    write_worker_config,
+    Server, Worker, analytic_study, backup, fingerprint, reference_run, root_tests_allowed,
+    wait_over, wait_until, write_worker_config,
 };
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -61,36 +61,13 @@ fn fill(path: &Path) -> u64 {
 
 #[test]
 fn a_full_disk_answers_507_loses_nothing_and_the_study_finishes_once_freed() {
-    let required = std::env::var("ROTOR_REQUIRE_ROOT_TESTS").is_ok_and(|v| v == "1");
-    let dir = tempfile::tempdir().unwrap();
-    // SAFETY: geteuid has no preconditions.
-    let root = unsafe { libc::geteuid() } == 0;
-    let fs = if root {
-        Tmpfs::mount(&dir.path().join("mnt"), "8m")
-    } else {
-        None
-    };
-    let Some(fs) = fs else {
-        assert!(
-            !required,
-            "ROTOR_REQUIRE_ROOT_TESTS=1 but a tmpfs cannot be mounted here (root: {root})"
-        );
-        eprintln!("skipped: needs root to mount a tmpfs (ROTOR_REQUIRE_ROOT_TESTS=1 requires it)");
+    if !root_tests_allowed("mount a tmpfs") {
         return;
-    };
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let fs = Tmpfs::mount(&dir.path().join("mnt"), "8m").expect("mount fails as root");
     let spec = analytic_study(10);
-    let reference = {
-        let server = Server::start(&dir.path().join("ref.db"), TOKEN, &[]);
-        let cfg = write_worker_config(dir.path(), &[]);
-        let _w = Worker::start(&server.url, TOKEN, &cfg, 2);
-        let client = Client::new(&server.url, Some(TOKEN.into()));
-        let id = client.create_study(&spec).unwrap().id;
-        assert_eq!(
-            wait_over(&client, &id, Duration::from_secs(120)).state,
-            rotor_api::StudyState::Finished
-        );
-        fingerprint(&client.designs(&id).unwrap())
-    };
+    let reference = reference_run(dir.path(), TOKEN, &spec, &[]);
 
     let db = fs.0.join("rotor.db");
     let server = Server::start(&db, TOKEN, &[]);
@@ -134,13 +111,7 @@ fn a_full_disk_answers_507_loses_nothing_and_the_study_finishes_once_freed() {
     let all: Vec<serde_json::Value> = client.get_json("/v1/studies").unwrap();
     assert_eq!(all.len(), 1);
     let copy = dir.path().join("check.db");
-    let out = Command::new(&binaries().server)
-        .args(["backup", "--db"])
-        .arg(&db)
-        .arg("--to")
-        .arg(&copy)
-        .output()
-        .unwrap();
+    let out = backup(&db, &copy);
     assert!(
         out.status.success(),
         "{}",

@@ -4,8 +4,8 @@
 
 use rotor_api::client::Client;
 use rotor_e2e::{
-    Server, Worker, analytic_study, binaries, fingerprint, wait_over, wait_until,
-    write_worker_config,
+    Server, Worker, analytic_study, binaries, fingerprint, metric, reference_run, wait_over,
+    wait_until, write_worker_config,
 };
 use std::time::Duration;
 
@@ -18,21 +18,7 @@ fn submit(client: &Client) -> String {
 /// A clean run: one worker, no faults.
 fn reference() -> Vec<String> {
     let dir = tempfile::tempdir().unwrap();
-    let server = Server::start(&dir.path().join("ref.db"), TOKEN, &[]);
-    let cfg = write_worker_config(dir.path(), &[]);
-    let _w = Worker::start(&server.url, TOKEN, &cfg, 2);
-    let client = Client::new(&server.url, Some(TOKEN.into()));
-    let id = submit(&client);
-    let s = wait_over(&client, &id, Duration::from_secs(60));
-    assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
-    fingerprint(&client.designs(&id).unwrap())
-}
-
-fn metric(client: &Client, name: &str) -> f64 {
-    let text = client.get_text("/metrics").unwrap();
-    text.lines()
-        .find_map(|l| l.strip_prefix(name).and_then(|v| v.trim().parse().ok()))
-        .unwrap_or(0.0)
+    reference_run(dir.path(), TOKEN, &analytic_study(10), &[])
 }
 
 #[test]

@@ -11,7 +11,8 @@
 
 use rotor_api::client::Client;
 use rotor_e2e::{
-    Rng, Server, Worker, analytic_study, binaries, fingerprint, wait_over, write_worker_config,
+    Rng, Server, Worker, analytic_study, backup, fingerprint, reference_run, wait_over,
+    write_worker_config,
 };
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -33,13 +34,7 @@ fn integrity_ok(db: &Path, scratch: &Path) {
             .unwrap()
             .as_nanos()
     ));
-    let out = std::process::Command::new(&binaries().server)
-        .args(["backup", "--db"])
-        .arg(db)
-        .arg("--to")
-        .arg(&copy)
-        .output()
-        .unwrap();
+    let out = backup(db, &copy);
     assert!(
         out.status.success(),
         "integrity of {}: {}",
@@ -65,17 +60,7 @@ fn seeded_sigkills_leave_the_designs_bit_identical() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = write_worker_config(dir.path(), &["--sleep-ms", "60"]);
 
-    let reference = {
-        let server = Server::start(&dir.path().join("ref.db"), TOKEN, &[]);
-        let _w = Worker::start(&server.url, TOKEN, &cfg, 2);
-        let client = Client::new(&server.url, Some(TOKEN.into()));
-        let id = client.create_study(&spec).unwrap().id;
-        assert_eq!(
-            wait_over(&client, &id, Duration::from_secs(120)).state,
-            rotor_api::StudyState::Finished
-        );
-        fingerprint(&client.designs(&id).unwrap())
-    };
+    let reference = reference_run(dir.path(), TOKEN, &spec, &["--sleep-ms", "60"]);
 
     for trial in 0..trials {
         // The first trial always hits a coordinator; the rest draw.

@@ -10,8 +10,8 @@
 
 use rotor_api::client::Client;
 use rotor_e2e::{
-    Server, Worker, analytic_study, binaries, fingerprint, wait_over, wait_until,
-    write_worker_config,
+    Server, Worker, analytic_study, binaries, fingerprint, metric, reference_run,
+    root_tests_allowed, wait_over, wait_until, write_worker_config,
 };
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -85,49 +85,17 @@ impl Drop for Host {
     }
 }
 
-fn metric(client: &Client, name: &str) -> f64 {
-    let text = client.get_text("/metrics").unwrap();
-    text.lines()
-        .find_map(|l| l.strip_prefix(name)?.trim().parse().ok())
-        .unwrap_or(0.0)
-}
-
 #[test]
 fn a_partitioned_worker_loses_its_lease_and_its_late_result_is_refused() {
-    let required = std::env::var("ROTOR_REQUIRE_ROOT_TESTS").is_ok_and(|v| v == "1");
-    // SAFETY: geteuid has no preconditions.
-    let root = unsafe { libc::geteuid() } == 0;
-    let host = if root {
-        Host::new(std::process::id() % 10_000)
-    } else {
-        None
-    };
-    let Some(host) = host else {
-        assert!(
-            !required,
-            "ROTOR_REQUIRE_ROOT_TESTS=1 but `ip netns add` is not possible here (root: {root})"
-        );
-        eprintln!(
-            "skipped: needs root and `ip netns` (set ROTOR_REQUIRE_ROOT_TESTS=1 to require it)"
-        );
+    if !root_tests_allowed("add network namespaces") {
         return;
-    };
+    }
+    let host = Host::new(std::process::id() % 10_000).expect("`ip netns add` fails as root");
     let dir = tempfile::tempdir().unwrap();
     let spec = analytic_study(8);
 
     // The undisturbed run.
-    let reference = {
-        let server = Server::start(&dir.path().join("ref.db"), TOKEN, &[]);
-        let cfg = write_worker_config(dir.path(), &[]);
-        let _w = Worker::start(&server.url, TOKEN, &cfg, 2);
-        let client = Client::new(&server.url, Some(TOKEN.into()));
-        let id = client.create_study(&spec).unwrap().id;
-        assert_eq!(
-            wait_over(&client, &id, Duration::from_secs(120)).state,
-            rotor_api::StudyState::Finished
-        );
-        fingerprint(&client.designs(&id).unwrap())
-    };
+    let reference = reference_run(dir.path(), TOKEN, &spec, &[]);
 
     // The coordinator listens on every address: loopback for the local worker,
     // 10.78.0.1 for the other host. Short leases, so that the cut shows quickly.
