@@ -24,7 +24,7 @@ pub enum ClientError {
         /// The error body's message (or the raw body).
         message: String,
         /// The error body, when it was one.
-        body: Option<ErrorBody>,
+        body: Option<Box<ErrorBody>>,
     },
     /// No answer (connection refused, reset, timeout): worth retrying later.
     #[error("coordinator unreachable: {0}")]
@@ -51,7 +51,7 @@ impl ClientError {
     /// The error code of an error answer (`rotor_api::error::codes`).
     pub fn code(&self) -> Option<&str> {
         match self {
-            ClientError::Status { body: Some(b), .. } => Some(&b.error.code),
+            ClientError::Status { body: Some(b), .. } => Some(&b.code),
             _ => None,
         }
     }
@@ -123,11 +123,8 @@ impl Client {
         if (200..300).contains(&status) {
             return Ok(Some(text));
         }
-        let body: Option<ErrorBody> = serde_json::from_str(&text).ok();
-        let message = body
-            .as_ref()
-            .map(|b| b.error.message.clone())
-            .unwrap_or(text);
+        let body: Option<Box<ErrorBody>> = serde_json::from_str(&text).ok();
+        let message = body.as_ref().map(|b| b.detail.clone()).unwrap_or(text);
         Err(ClientError::Status {
             status,
             message,
@@ -236,6 +233,12 @@ impl Client {
     /// Cancels a study.
     pub fn cancel(&self, id: &str) -> Result<StudySummary, ClientError> {
         self.post(&format!("/v1/studies/{id}/cancel"), &serde_json::json!({}))?
+            .ok_or_else(|| ClientError::Decode("empty answer".into()))
+    }
+
+    /// Clears a study's analysis pin (admin: the main token).
+    pub fn unpin(&self, id: &str) -> Result<crate::views::UnpinAnswer, ClientError> {
+        self.post(&format!("/v1/studies/{id}/unpin"), &serde_json::json!({}))?
             .ok_or_else(|| ClientError::Decode("empty answer".into()))
     }
 

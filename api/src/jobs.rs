@@ -254,6 +254,10 @@ pub enum CompletionStatus {
     Conflict,
     /// No such job (404).
     NotFound,
+    /// The output does not have its stage's shape: refused and counted as a
+    /// failed attempt of the job, which is requeued or, at its last attempt,
+    /// fails its design (the single-job route answers 422).
+    InvalidOutput,
 }
 
 impl CompletionStatus {

@@ -13,7 +13,7 @@ pub mod study;
 pub mod views;
 
 pub use design::{ConstraintValue, Design, DesignPhase, Evaluation};
-pub use error::{ErrorBody, ErrorDetail, SpecError};
+pub use error::{ErrorBody, PROBLEM_JSON, SpecError};
 pub use jobs::{
     CompletionAnswer, CompletionBatch, CompletionItem, CompletionStatus, Heartbeat, Job,
     JobFailure, JobId, JobKind, JobResult, Lease, LeaseAnswer, LeaseBatch, LeaseId, LeaseRenewal,

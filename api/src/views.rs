@@ -240,3 +240,15 @@ pub struct ReportAnswer {
     /// How the report was taken.
     pub status: ReportStatus,
 }
+
+/// The answer to `POST /v1/studies/{id}/unpin` (admin): the study's analysis pin
+/// is cleared; its next result from a versioned worker pins it again.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields)]
+pub struct UnpinAnswer {
+    /// The study.
+    pub study: String,
+    /// The analysis build it was pinned to (`None`: it was not pinned).
+    pub was: Option<String>,
+}

@@ -441,10 +441,11 @@ fn serde_deserialize_validates_too() {
 fn spec_errors_become_error_bodies() {
     let e = toml_err(&case1_with("blades = 4 ", "blades = 0 "));
     let body = serde_json::to_value(e.to_body()).unwrap();
-    assert_eq!(body["error"]["code"], "invalid_study");
-    assert_eq!(body["error"]["field"], "rotor.blades");
+    assert_eq!(body["code"], "invalid_study");
+    assert_eq!(body["status"], 422);
+    assert_eq!(body["field"], "rotor.blades");
     assert!(
-        body["error"]["message"]
+        body["detail"]
             .as_str()
             .unwrap()
             .starts_with("rotor.blades: 0 is outside")

@@ -208,18 +208,27 @@ fn designs_and_evaluations_round_trip() {
 }
 
 #[test]
-fn error_body_has_the_rest_shape() {
-    let b = ErrorBody::new("not_found", "no study s-9", None);
+fn error_body_is_an_rfc9457_problem() {
+    let b = ErrorBody::new(404, "not_found", "no study s-9", None);
     assert_eq!(
         round_trip(&b),
-        json!({"error": {"code": "not_found", "message": "no study s-9"}})
+        json!({"type": "tag:rotor-design,2026:problem:not_found", "title": "not found",
+               "status": 404, "detail": "no study s-9", "code": "not_found"})
     );
     let b = ErrorBody::new(
+        422,
         "invalid_study",
         "rotor.blades: 0 is outside",
         Some("rotor.blades".into()),
     );
-    assert_eq!(round_trip(&b)["error"]["field"], "rotor.blades");
+    assert_eq!(round_trip(&b)["field"], "rotor.blades");
+    // RFC 9457 §3.2: a client ignores members it does not know.
+    let later: ErrorBody = serde_json::from_value(json!({
+        "type": "tag:rotor-design,2026:problem:conflict", "title": "conflict",
+        "status": 409, "detail": "d", "code": "conflict", "instance": "/v1/studies/x"
+    }))
+    .unwrap();
+    assert_eq!(later.code, "conflict");
 }
 
 /// The coordinator's invariant (results depend only on the spec, bit for bit) needs

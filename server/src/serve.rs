@@ -26,10 +26,14 @@ use std::time::{Duration, Instant};
 
 use hyper::server::conn::http1;
 use hyper_util::rt::{TokioIo, TokioTimer};
+use rotor_api::error::codes;
+use rotor_api::{ErrorBody, PROBLEM_JSON};
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::{Notify, watch};
 use tower::ServiceExt as _;
+
+use crate::head_errors::ProblemHeads;
 
 /// Connection limits and timeouts.
 #[derive(Debug, Clone, Copy)]
@@ -50,17 +54,13 @@ pub struct ConnectionLimits {
 
 /// 413 before the body is read: the declared length exceeds every route's limit.
 fn too_large(declared: u64, max: u64) -> axum::response::Response {
-    let body = serde_json::json!({"error": {
-        "code": "payload_too_large",
-        "message": format!("the request declares {declared} bytes; no endpoint takes more than {max}"),
-        "field": "Content-Length",
-    }});
-    let mut r = axum::response::Response::new(axum::body::Body::from(body.to_string()));
-    *r.status_mut() = axum::http::StatusCode::PAYLOAD_TOO_LARGE;
-    r.headers_mut().insert(
-        axum::http::header::CONTENT_TYPE,
-        axum::http::HeaderValue::from_static("application/json"),
+    let body = ErrorBody::new(
+        413,
+        codes::PAYLOAD_TOO_LARGE,
+        format!("the request declares {declared} bytes; no endpoint takes more than {max}"),
+        Some("Content-Length".into()),
     );
+    let mut r = crate::routes::error::problem_response(&body);
     r.headers_mut().insert(
         axum::http::header::CONNECTION,
         axum::http::HeaderValue::from_static("close"),
@@ -126,15 +126,21 @@ async fn make_room(registry: &Registry, freed: &Notify, max: usize) -> bool {
     }
 }
 
-/// The answer to a connection beyond the limit: 503 in the coordinator's JSON
-/// error shape, then close. The answer goes out at once, before the request is
+/// The answer to a connection beyond the limit: 503 with a problem body, then
+/// close. The answer goes out at once, before the request is
 /// read; the write side is then shut and the request drained for up to a second,
 /// so that the client can still send it and read the answer (closing with unread
 /// data would reset the connection and lose the answer).
 async fn refuse(mut tcp: TcpStream) {
-    let body = r#"{"error":{"code":"overloaded","message":"the coordinator is at its connection limit and every connection is serving a request; retry shortly"}}"#;
+    let body = serde_json::to_string(&ErrorBody::new(
+        503,
+        codes::OVERLOADED,
+        "the coordinator is at its connection limit and every connection is serving a request; retry shortly",
+        None,
+    ))
+    .unwrap_or_default();
     let head = format!(
-        "HTTP/1.1 503 Service Unavailable\r\ncontent-type: application/json\r\ncontent-length: {}\r\nretry-after: 1\r\nconnection: close\r\n\r\n",
+        "HTTP/1.1 503 Service Unavailable\r\ncontent-type: {PROBLEM_JSON}\r\ncontent-length: {}\r\nretry-after: 1\r\nconnection: close\r\n\r\n",
         body.len()
     );
     let answer = async {
@@ -176,7 +182,8 @@ pub async fn serve(
     builder
         .timer(TokioTimer::new())
         .header_read_timeout(limits.header_timeout)
-        .keep_alive(true);
+        .keep_alive(true)
+        .max_headers(crate::head_errors::MAX_HEADERS);
     let max = limits.max_connections.max(1);
     let max_content_length = limits.max_content_length;
     tokio::pin!(shutdown);
@@ -247,7 +254,7 @@ pub async fn serve(
                 }
             })
         };
-        let conn = builder.serve_connection(TokioIo::new(tcp), service);
+        let conn = builder.serve_connection(TokioIo::new(ProblemHeads::new(tcp)), service);
         let registry = registry.clone();
         let freed = freed.clone();
         let mut stop_rx = stop_rx.clone();

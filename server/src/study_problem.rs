@@ -136,6 +136,19 @@ pub enum EvaluationError {
     TooLarge { what: String, value: f64 },
 }
 
+impl EvaluationError {
+    /// Whether the output is not an evaluation of this study at all (its shape,
+    /// its constraints' number or names), which the coordinator refuses (422, a
+    /// failed attempt of the job); the other errors are values an analysis did
+    /// return, which fail the design with the reason.
+    pub fn is_malformed(&self) -> bool {
+        matches!(
+            self,
+            Self::Shape(_) | Self::Count { .. } | Self::Name { .. }
+        )
+    }
+}
+
 /// The largest magnitude an analysis may report for the objective, a constraint
 /// or the restoration objective. A larger value is taken for a failed analysis
 /// (the design fails with the reason; the study goes on): no physical ζ_P, g or

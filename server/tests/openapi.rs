@@ -12,6 +12,7 @@ const EXPECTED: &[(&str, &str)] = &[
     ("post", "/v1/studies"),
     ("get", "/v1/studies/{id}"),
     ("post", "/v1/studies/{id}/cancel"),
+    ("post", "/v1/studies/{id}/unpin"),
     ("get", "/v1/studies/{id}/designs"),
     ("get", "/v1/studies/{id}/designs/{index}"),
     ("get", "/v1/studies/{id}/export"),
@@ -24,7 +25,10 @@ const EXPECTED: &[(&str, &str)] = &[
 ];
 
 /// POST operations that take no request body.
-const BODILESS: &[(&str, &str)] = &[("post", "/v1/studies/{id}/cancel")];
+const BODILESS: &[(&str, &str)] = &[
+    ("post", "/v1/studies/{id}/cancel"),
+    ("post", "/v1/studies/{id}/unpin"),
+];
 
 /// Operations that take no input and need no token, so that no client error (4xx)
 /// is theirs to document; they document the error body on their 500.
@@ -140,7 +144,7 @@ fn every_operation_is_typed() {
                         if (400..500).contains(&code) {
                             client_errors += 1;
                         }
-                        let schema = content.and_then(|c| c.get("application/json"));
+                        let schema = content.and_then(|c| c.get(rotor_api::PROBLEM_JSON));
                         if schema.map(|m| &m["schema"]["$ref"]) != Some(&error_ref.into()) {
                             problems.push(format!("{at} {status}: not an ErrorBody"));
                         }

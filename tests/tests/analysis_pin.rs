@@ -1,7 +1,8 @@
 //! One analysis build per study: the first stored result pins a study to its
 //! worker's build (`rotor-worker --version`), a worker of another build gets none
 //! of its jobs (it runs other studies), every done job records the worker and the
-//! build, and a restarted coordinator recovers the pin from the stored jobs.
+//! build, and a restarted coordinator recovers the pin. A result from a worker
+//! that names no build pins nothing, and the admin route unpins a study.
 
 use rotor_api::LeaseRequest;
 use rotor_api::client::Client;
@@ -139,4 +140,98 @@ fn a_result_of_another_build_is_refused_after_the_pin() {
         seen.push((l.job.id.clone(), l.job.attempt));
     }
     assert!(seen.contains(&(y.job.id.clone(), 1)), "{seen:?}");
+}
+
+/// Issue 16, failure 7: a completion from a worker that names no build used to pin
+/// the study to "unversioned", after which no real worker got its jobs and nothing
+/// could undo it. Now it pins nothing; the first versioned result pins; the admin
+/// route (main token only) clears a pin, and a restart recovers the latest pin.
+#[test]
+fn an_unversioned_result_pins_nothing_and_an_admin_unpins() {
+    const SUBMITTER: &str = "pin-submitter-0123456789";
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("unpin.db");
+    let mut server = Server::start_with(
+        &db,
+        TOKEN,
+        &[],
+        None,
+        &[("ROTOR_SUBMITTER_TOKEN", SUBMITTER)],
+    );
+    let client = Client::new(&server.url, Some(TOKEN.into()));
+    let id = client.create_study(&four_at_once()).unwrap().id;
+    let req = |worker: &str, build: Option<&str>| LeaseRequest {
+        worker_id: worker.into(),
+        kinds: vec![],
+        max_jobs: None,
+        analysis: build.map(str::to_string),
+    };
+    let wait = Duration::from_millis(500);
+    let u = client.lease(&req("wu", None), wait).unwrap().unwrap();
+    client.complete(&analytic_answer(&u, "wu")).unwrap();
+    assert_eq!(
+        client.study(&id).unwrap().analysis,
+        None,
+        "unversioned pins nothing"
+    );
+    // A real build still gets the study's jobs, and its first result pins.
+    let x = client.lease(&req("wx", Some("build-x")), wait).unwrap();
+    let x = x.expect("a versioned worker gets the unpinned study's job");
+    client.complete(&analytic_answer(&x, "wx")).unwrap();
+    assert_eq!(
+        client.study(&id).unwrap().analysis.as_deref(),
+        Some("build-x")
+    );
+    assert!(
+        client
+            .lease(&req("wy", Some("build-y")), wait)
+            .unwrap()
+            .is_none()
+    );
+
+    // Only the main token unpins.
+    let submitter = Client::new(&server.url, Some(SUBMITTER.into()));
+    let e = submitter.unpin(&id).unwrap_err();
+    assert_eq!(
+        (e.status(), e.code()),
+        (Some(403), Some("forbidden")),
+        "{e}"
+    );
+    let e = client.unpin("no-such-study").unwrap_err();
+    assert_eq!(e.status(), Some(404), "{e}");
+    let a = client.unpin(&id).unwrap();
+    assert_eq!(
+        (a.study.as_str(), a.was.as_deref()),
+        (id.as_str(), Some("build-x"))
+    );
+    assert_eq!(client.study(&id).unwrap().analysis, None);
+    let y = client.lease(&req("wy", Some("build-y")), wait).unwrap();
+    let y = y.expect("after the unpin, another build gets the study's jobs");
+    client.complete(&analytic_answer(&y, "wy")).unwrap();
+    assert_eq!(
+        client.study(&id).unwrap().analysis.as_deref(),
+        Some("build-y")
+    );
+
+    // A restart keeps the latest pin (not the smallest build name of the jobs).
+    server.kill();
+    let addr = server.url.trim_start_matches("http://").to_string();
+    let restarted = Server::start(&db, TOKEN, &["--bind", &addr]);
+    let client = Client::new(&restarted.url, Some(TOKEN.into()));
+    assert_eq!(
+        client.study(&id).unwrap().analysis.as_deref(),
+        Some("build-y")
+    );
+    assert!(
+        client
+            .lease(&req("wx", Some("build-x")), wait)
+            .unwrap()
+            .is_none()
+    );
+    assert!(
+        client
+            .lease(&req("wy", Some("build-y")), wait)
+            .unwrap()
+            .is_some()
+    );
 }

@@ -101,7 +101,7 @@ fn bad_requests_are_refused_and_change_nothing() {
         let ClientError::Status { body: Some(b), .. } = e else {
             panic!()
         };
-        assert_eq!(b.error.field.as_deref(), Some("max_jobs"), "{body}");
+        assert_eq!(b.field.as_deref(), Some("max_jobs"), "{body}");
     }
     expect_err(
         good.post_raw("/v1/jobs/lease", r#"{"worker_id":"w","max_jobs":"all"}"#),
@@ -120,10 +120,7 @@ fn bad_requests_are_refused_and_change_nothing() {
     let ClientError::Status { body: Some(b), .. } = e else {
         panic!()
     };
-    assert_eq!(
-        b.error.field.as_deref(),
-        Some("optimizer.move_limits.relative")
-    );
+    assert_eq!(b.field.as_deref(), Some("optimizer.move_limits.relative"));
     let mut unknown: serde_json::Value = serde_json::from_str(&spec_json).unwrap();
     unknown["rotor"]["blade_count"] = serde_json::json!(4);
     let e = expect_err(

@@ -161,9 +161,9 @@ fn refused(r: Result<Option<String>, ClientError>, status: u16, field: Option<&s
     else {
         panic!("not a JSON error: {e}");
     };
-    assert_eq!(body.error.field.as_deref(), field, "{e}");
-    assert!(!body.error.message.is_empty());
-    body.error.code.clone()
+    assert_eq!(body.field.as_deref(), field, "{e}");
+    assert!(!body.detail.is_empty());
+    body.code.clone()
 }
 
 #[test]

@@ -188,7 +188,7 @@ fn at_the_limit_with_every_connection_busy_a_new_one_gets_503() {
     let (status, body) = get(a, "/healthz").unwrap();
     assert!(status.contains(" 503 "), "{status}");
     let v: serde_json::Value = serde_json::from_str(&body).unwrap();
-    assert_eq!(v["error"]["code"], "overloaded", "{body}");
+    assert_eq!(v["code"], "overloaded", "{body}");
     for p in polls {
         assert!(p.join().unwrap().unwrap().is_none());
     }

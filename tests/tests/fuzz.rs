@@ -75,7 +75,7 @@ fn mangle(rng: &mut Rng, v: &serde_json::Value, depth: usize) -> serde_json::Val
 
 /// Sends raw bytes; returns the status code and the body, or panics on a reset
 /// or a broken answer.
-fn send(addr: &str, request: &[u8], what: &str) -> (u16, String) {
+fn send(addr: &str, request: &[u8], what: &str) -> (u16, String, String) {
     let mut s = TcpStream::connect(addr).unwrap();
     s.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
     // The server may answer (e.g. 413, 431) and close before the whole request is
@@ -90,9 +90,9 @@ fn send(addr: &str, request: &[u8], what: &str) -> (u16, String) {
         Err(e) => panic!("{what}: no answer ({e})"),
     }
     let text = String::from_utf8_lossy(&out);
-    let body = text
+    let (head, body) = text
         .split_once("\r\n\r\n")
-        .map(|(_, b)| b.to_string())
+        .map(|(h, b)| (h.to_string(), b.to_string()))
         .unwrap_or_default();
     let status = text
         .strip_prefix("HTTP/1.1 ")
@@ -104,7 +104,7 @@ fn send(addr: &str, request: &[u8], what: &str) -> (u16, String) {
                 &text[..text.len().min(200)]
             )
         });
-    (status, body)
+    (status, head, body)
 }
 
 #[test]
@@ -159,16 +159,22 @@ fn generated_hostile_requests_get_no_5xx_and_change_nothing_stored() {
         "a%2Fb",
     ];
     let long = "x".repeat(20_000);
+    // Beyond hyper's fixed request-target limit: its own 414.
+    let longer = "y".repeat(70_000);
     let mut counts = std::collections::BTreeMap::<u16, usize>::new();
+    let mut problems = std::collections::BTreeMap::<String, usize>::new();
     let mut created = 0;
     let mut slowest = (Duration::ZERO, String::new());
     for k in 0..n {
+        // "G(T" does not parse as a method: hyper's own 400.
         let method = *rng.pick(&[
             "GET", "GET", "GET", "GET", "POST", "POST", "POST", "POST", "POST", "PUT", "DELETE",
-            "PATCH", "HEAD", "OPTIONS",
+            "PATCH", "HEAD", "OPTIONS", "G(T",
         ]);
         let seg = if rng.below(40) == 0 {
             long.as_str()
+        } else if rng.below(60) == 0 {
+            longer.as_str()
         } else {
             *rng.pick(&segments)
         };
@@ -245,6 +251,8 @@ fn generated_hostile_requests_get_no_5xx_and_change_nothing_stored() {
         match rng.below(10) {
             0 => req.push_str("Content-Length: 99999999999\r\n"),
             1 => req.push_str(&format!("X-Big: {}\r\n", "h".repeat(40_000))),
+            // More header fields than hyper reads: its own 431.
+            2 => (0..150).for_each(|i| req.push_str(&format!("X-Many-{i}: {i}\r\n"))),
             _ => req.push_str(&format!("Content-Length: {}\r\n", body.len())),
         }
         req.push_str("Connection: close\r\n\r\n");
@@ -255,14 +263,25 @@ fn generated_hostile_requests_get_no_5xx_and_change_nothing_stored() {
             &path[..path.len().min(80)]
         );
         let t0 = std::time::Instant::now();
-        let (status, body) = send(&addr, &bytes, &what);
-        // Every error the coordinator produces is its JSON error body; only
-        // hyper's own refusals of an oversized head (414, 431) come before it.
-        if status >= 400 && !matches!(status, 414 | 431) && method != "HEAD" {
+        let (status, head, body) = send(&addr, &bytes, &what);
+        // Every error answer is an RFC 9457 problem with our code, hyper's own
+        // refusals of a head it cannot parse (400, 414, 431) included.
+        if status >= 400 && method != "HEAD" {
+            assert!(
+                head.to_ascii_lowercase()
+                    .contains("\r\ncontent-type: application/problem+json"),
+                "{what}: {status} without a problem content type: {head}"
+            );
             let v: serde_json::Value = serde_json::from_str(&body).unwrap_or_else(|e| {
                 panic!("{what}: {status} with a non-JSON body ({e}): {body:?}")
             });
-            assert!(v["error"]["code"].is_string(), "{what}: {status} {body}");
+            assert_eq!(v["status"], status, "{what}: {body}");
+            for member in ["type", "title", "detail", "code"] {
+                assert!(v[member].is_string(), "{what}: {status} {body}");
+            }
+            *problems
+                .entry(v["code"].as_str().unwrap().to_string())
+                .or_default() += 1;
         }
         let took = t0.elapsed();
         if took > slowest.0 {
@@ -278,6 +297,18 @@ fn generated_hostile_requests_get_no_5xx_and_change_nothing_stored() {
         "fuzz: {n} requests (seed {seed:#x}), statuses {counts:?}; slowest {:?}: {}",
         slowest.0, slowest.1
     );
+    eprintln!("fuzz: problem codes {problems:?}");
+    if n >= 1000 {
+        // The generator reached hyper's own refusals and the router's.
+        for code in [
+            "uri_too_long",
+            "headers_too_large",
+            "bad_request",
+            "not_found",
+        ] {
+            assert!(problems.contains_key(code), "no {code} among {problems:?}");
+        }
+    }
     // Nothing stored changed: the study's designs are as before, and the only new
     // studies are those the coordinator said it created.
     let after = (

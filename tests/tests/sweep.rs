@@ -194,11 +194,8 @@ fn rest_refuses_a_bad_sweep_and_lists_a_good_ones_designs() {
             ..
         }) => {
             assert_eq!(status, 422);
-            assert_eq!(b.error.code, "invalid_study");
-            assert_eq!(
-                b.error.field.as_deref(),
-                Some("sweep.parameters[0].levels[1]")
-            );
+            assert_eq!(b.code, "invalid_study");
+            assert_eq!(b.field.as_deref(), Some("sweep.parameters[0].levels[1]"));
         }
         other => panic!("{other:?}"),
     }

@@ -22,6 +22,7 @@
 //! cost figures are in `README.md` next to this file.
 
 mod assemble;
+mod check;
 mod context;
 mod perturb_stage;
 mod trim_stage;
@@ -30,6 +31,7 @@ pub use assemble::{
     Diagnostics, PerturbationSummary, RootLoadConstraints, TrimSummary, assemble_stage,
     needs_restoration,
 };
+pub use check::check_stage_output;
 pub use context::DesignContext;
 pub use perturb_stage::{
     PerturbStageOutput, paper_loads, perturb_stage, perturbation_of, rotor_perturbation,

@@ -1,12 +1,14 @@
-//! Errors as JSON `{"error": {"code", "message", "field"}}` with the right status,
-//! and a body extractor whose every rejection is such an error.
+//! Errors as RFC 9457 problem details (`application/problem+json`: `type`, `title`,
+//! `status`, `detail`, and our `code` and `field`) with the right status, a body
+//! extractor whose every rejection is such an error, and the layer that turns
+//! every other error answer (axum's own rejections) into one.
 
 use axum::body::Bytes;
 use axum::extract::{FromRequest, Request};
 use axum::http::StatusCode;
 use axum::response::{IntoResponse, Response};
 use rotor_api::error::codes;
-use rotor_api::{ErrorBody, SpecError};
+use rotor_api::{ErrorBody, PROBLEM_JSON, SpecError};
 use serde::de::DeserializeOwned;
 
 use crate::scheduler::SchedError;
@@ -15,19 +17,19 @@ use crate::scheduler::SchedError;
 #[derive(Debug)]
 pub struct ApiError {
     pub status: StatusCode,
-    pub body: ErrorBody,
+    pub body: Box<ErrorBody>,
 }
 
 impl ApiError {
     pub fn new(status: StatusCode, code: &str, message: impl Into<String>) -> Self {
         Self {
             status,
-            body: ErrorBody::new(code, message, None),
+            body: Box::new(ErrorBody::new(status.as_u16(), code, message, None)),
         }
     }
 
     pub fn with_field(mut self, field: impl Into<String>) -> Self {
-        self.body.error.field = Some(field.into());
+        self.body.field = Some(field.into());
         self
     }
 
@@ -56,15 +58,27 @@ impl ApiError {
 
 impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
-        (self.status, axum::Json(self.body)).into_response()
+        problem_response(&self.body)
     }
+}
+
+/// The answer carrying `body`: its status, `application/problem+json`.
+pub fn problem_response(body: &ErrorBody) -> Response {
+    let status = StatusCode::from_u16(body.status).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR);
+    let text = serde_json::to_vec(body).unwrap_or_default();
+    let mut r = (status, text).into_response();
+    r.headers_mut().insert(
+        axum::http::header::CONTENT_TYPE,
+        axum::http::HeaderValue::from_static(PROBLEM_JSON),
+    );
+    r
 }
 
 impl From<SpecError> for ApiError {
     fn from(e: SpecError) -> Self {
         Self {
             status: StatusCode::UNPROCESSABLE_ENTITY,
-            body: e.to_body(),
+            body: Box::new(e.to_body()),
         }
     }
 }
@@ -75,6 +89,10 @@ impl From<SchedError> for ApiError {
             SchedError::NotFound(m) => Self::not_found(m),
             SchedError::LeaseGone(m) => Self::new(StatusCode::GONE, codes::LEASE_EXPIRED, m),
             SchedError::Conflict(m) => Self::new(StatusCode::CONFLICT, codes::CONFLICT, m),
+            SchedError::InvalidOutput(m) => {
+                Self::new(StatusCode::UNPROCESSABLE_ENTITY, codes::INVALID_OUTPUT, m)
+                    .with_field("output")
+            }
             SchedError::BadRequest { field, message } => {
                 Self::bad_request(message).with_field(field)
             }
@@ -125,7 +143,7 @@ impl<S: Send + Sync> FromRequest<S> for RawBody {
             Ok(b) => Ok(RawBody(b)),
             Err(e) if e.status() == StatusCode::PAYLOAD_TOO_LARGE => Err(ApiError::new(
                 StatusCode::PAYLOAD_TOO_LARGE,
-                "payload_too_large",
+                codes::PAYLOAD_TOO_LARGE,
                 "the request body is larger than the coordinator accepts",
             )),
             Err(_) => Err(ApiError::bad_request("the request body could not be read")),
@@ -169,18 +187,18 @@ pub fn parse_json<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ApiError> {
     Ok(value)
 }
 
-/// Turns an error answer that is not JSON (axum's own rejections of a path that
-/// does not decode, a malformed or duplicated query parameter, an unsupported
-/// media type) into the coordinator's JSON error body, keeping its status and
-/// its text as the message. JSON answers pass untouched.
+/// Turns an error answer that is not a problem body (axum's own rejections of a
+/// path that does not decode, a malformed or duplicated query parameter, an
+/// unsupported media type, a body that timed out) into one, keeping its status and
+/// its text as the detail. Problem answers pass untouched.
 pub async fn json_errors(r: Response) -> Response {
     let status = r.status();
-    let is_json = r
+    let is_problem = r
         .headers()
         .get(axum::http::header::CONTENT_TYPE)
         .and_then(|v| v.to_str().ok())
-        .is_some_and(|v| v.starts_with("application/json"));
-    if !(status.is_client_error() || status.is_server_error()) || is_json {
+        .is_some_and(|v| v.starts_with(PROBLEM_JSON));
+    if !(status.is_client_error() || status.is_server_error()) || is_problem {
         return r;
     }
     let (_, body) = r.into_parts();
@@ -191,11 +209,17 @@ pub async fn json_errors(r: Response) -> Response {
     let code = match status {
         StatusCode::BAD_REQUEST => codes::BAD_REQUEST,
         StatusCode::NOT_FOUND => codes::NOT_FOUND,
-        StatusCode::METHOD_NOT_ALLOWED => "method_not_allowed",
-        StatusCode::PAYLOAD_TOO_LARGE => "payload_too_large",
-        StatusCode::URI_TOO_LONG => "uri_too_long",
-        StatusCode::UNSUPPORTED_MEDIA_TYPE => "unsupported_media_type",
-        StatusCode::REQUEST_TIMEOUT => "request_timeout",
+        StatusCode::UNAUTHORIZED => codes::UNAUTHORIZED,
+        StatusCode::FORBIDDEN => codes::FORBIDDEN,
+        StatusCode::METHOD_NOT_ALLOWED => codes::METHOD_NOT_ALLOWED,
+        StatusCode::CONFLICT => codes::CONFLICT,
+        StatusCode::PAYLOAD_TOO_LARGE => codes::PAYLOAD_TOO_LARGE,
+        StatusCode::URI_TOO_LONG => codes::URI_TOO_LONG,
+        StatusCode::UNSUPPORTED_MEDIA_TYPE => codes::UNSUPPORTED_MEDIA_TYPE,
+        StatusCode::REQUEST_HEADER_FIELDS_TOO_LARGE => codes::HEADERS_TOO_LARGE,
+        StatusCode::REQUEST_TIMEOUT => codes::REQUEST_TIMEOUT,
+        StatusCode::SERVICE_UNAVAILABLE => codes::OVERLOADED,
+        StatusCode::INSUFFICIENT_STORAGE => codes::STORAGE_FULL,
         s if s.is_server_error() => codes::INTERNAL,
         _ => codes::BAD_REQUEST,
     };
@@ -216,17 +240,13 @@ mod tests {
     fn body_errors_say_what_and_where() {
         let e = parse_json::<LeaseRequest>(b"{\"worker_id\": ").unwrap_err();
         assert_eq!(e.status, StatusCode::BAD_REQUEST);
-        assert_eq!(e.body.error.code, codes::BAD_REQUEST);
-        assert!(
-            e.body.error.message.starts_with("malformed JSON"),
-            "{:?}",
-            e.body
-        );
+        assert_eq!(e.body.code, codes::BAD_REQUEST);
+        assert!(e.body.detail.starts_with("malformed JSON"), "{:?}", e.body);
         let e = parse_json::<LeaseRequest>(br#"{"worker_id": "w", "kinds": ["fly"]}"#).unwrap_err();
-        assert_eq!(e.body.error.field.as_deref(), Some("kinds[0]"));
-        assert!(e.body.error.message.contains("wrong shape"));
+        assert_eq!(e.body.field.as_deref(), Some("kinds[0]"));
+        assert!(e.body.detail.contains("wrong shape"));
         let e = parse_json::<LeaseRequest>(br#"{"worker_id": "w"} trailing"#).unwrap_err();
-        assert!(e.body.error.message.starts_with("malformed JSON"));
+        assert!(e.body.detail.starts_with("malformed JSON"));
         let ok = parse_json::<LeaseRequest>(br#"{"worker_id": "w"}"#).unwrap();
         assert_eq!(ok.worker_id.0, "w");
     }
@@ -235,10 +255,10 @@ mod tests {
     fn internal_errors_leak_nothing() {
         let e = ApiError::from(SchedError::Internal("table jobs has no column x".into()));
         assert_eq!(e.status, StatusCode::INTERNAL_SERVER_ERROR);
-        assert!(!e.body.error.message.contains("jobs"));
+        assert!(!e.body.detail.contains("jobs"));
         let e = ApiError::from(SchedError::LeaseGone("gone".into()));
         assert_eq!(
-            (e.status, e.body.error.code.as_str()),
+            (e.status, e.body.code.as_str()),
             (StatusCode::GONE, codes::LEASE_EXPIRED)
         );
     }

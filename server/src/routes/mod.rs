@@ -21,15 +21,18 @@ use utoipa_axum::routes;
 
 use crate::scheduler::Scheduler;
 use error::ApiError;
+use rotor_api::error::codes;
 
 /// What a bearer token may do. Each route group needs one role: the worker
 /// protocol `Worker`, creating and cancelling studies `Submitter`, reading studies
-/// `Reader` (unless reads are open).
+/// `Reader` (unless reads are open), and the operator's routes (unpinning a
+/// study's analysis build) `Admin`, which only the main token has.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Role {
     Worker,
     Submitter,
     Reader,
+    Admin,
 }
 
 /// The tokens the coordinator accepts, each with its roles.
@@ -54,7 +57,7 @@ impl Tokens {
             (
                 "token",
                 Some(main),
-                vec![Role::Worker, Role::Submitter, Role::Reader],
+                vec![Role::Worker, Role::Submitter, Role::Reader, Role::Admin],
             ),
             ("worker_token", worker, vec![Role::Worker]),
             (
@@ -177,10 +180,11 @@ async fn require_role(
             Role::Worker => "worker",
             Role::Submitter => "submitter",
             Role::Reader => "reader",
+            Role::Admin => "admin",
         };
         ApiError::new(
             StatusCode::FORBIDDEN,
-            "forbidden",
+            codes::FORBIDDEN,
             format!("this token does not have the {need} role this endpoint needs"),
         )
         .into_response()
@@ -194,7 +198,7 @@ async fn not_found() -> ApiError {
 async fn method_not_allowed() -> ApiError {
     ApiError::new(
         StatusCode::METHOD_NOT_ALLOWED,
-        "method_not_allowed",
+        codes::METHOD_NOT_ALLOWED,
         "this endpoint does not take that method; see /openapi.json",
     )
 }
@@ -206,6 +210,9 @@ pub fn api_routes(app: &Arc<App>) -> (Router<Arc<App>>, utoipa::openapi::OpenApi
         .routes(routes!(studies::create))
         .routes(routes!(studies::cancel))
         .route_layer(auth(Role::Submitter));
+    let admin = OpenApiRouter::new()
+        .routes(routes!(studies::unpin))
+        .route_layer(auth(Role::Admin));
     // Job results carry analysis outputs (a trim's periodic response), so the worker
     // protocol has its own, larger body limit.
     let worker = OpenApiRouter::new()
@@ -231,6 +238,7 @@ pub fn api_routes(app: &Arc<App>) -> (Router<Arc<App>>, utoipa::openapi::OpenApi
         .routes(routes!(ops::metrics));
     OpenApiRouter::with_openapi(ApiDoc::openapi())
         .merge(writes)
+        .merge(admin)
         .merge(worker)
         .merge(reads)
         .merge(ops)

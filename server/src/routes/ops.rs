@@ -14,7 +14,7 @@ use crate::store::{jobs, metrics};
 /// Liveness and database reachability.
 #[utoipa::path(get, path = "/healthz", tag = "operations",
     responses((status = 200, description = "ok", body = String, content_type = "text/plain"),
-        (status = 500, description = "the database is unreachable", body = ErrorBody)))]
+        (status = 500, description = "the database is unreachable", body = ErrorBody, content_type = "application/problem+json")))]
 pub async fn healthz(State(app): State<Arc<App>>) -> Result<&'static str, ApiError> {
     let mut c = app.sched.store().read().await?;
     jobs::counts(&mut c, None).await?;
@@ -24,7 +24,7 @@ pub async fn healthz(State(app): State<Arc<App>>) -> Result<&'static str, ApiErr
 /// Prometheus text: jobs by state, lease expiries, retries, analysis seconds.
 #[utoipa::path(get, path = "/metrics", tag = "operations",
     responses((status = 200, description = "Prometheus text format", body = String, content_type = "text/plain"),
-        (status = 500, description = "internal error", body = ErrorBody)))]
+        (status = 500, description = "internal error", body = ErrorBody, content_type = "application/problem+json")))]
 pub async fn metrics(State(app): State<Arc<App>>) -> Result<impl IntoResponse, ApiError> {
     let mut c = app.sched.store().read().await?;
     let mut by_state = jobs::counts(&mut c, None).await?;

@@ -5,7 +5,9 @@ use axum::extract::{Path, Query, State};
 use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use rotor_api::study::is_parameter_path;
-use rotor_api::views::{BestView, DesignJob, DesignView, ExportView, IterationView, StudySummary};
+use rotor_api::views::{
+    BestView, DesignJob, DesignView, ExportView, IterationView, StudySummary, UnpinAnswer,
+};
 use rotor_api::{ErrorBody, JobState, StudySpec};
 use serde::Deserialize;
 use std::sync::Arc;
@@ -65,13 +67,13 @@ async fn study(
     request_body(content = StudySpec, description = "A study specification (the shape of a study file)", content_type = "application/json"),
     responses((status = 201, description = "the new study", body = StudySummary),
         (status = 200, description = "the study created before with this Idempotency-Key and body", body = StudySummary),
-        (status = 400, description = "malformed JSON or Idempotency-Key", body = ErrorBody),
-        (status = 401, description = "missing or wrong bearer token", body = ErrorBody),
-        (status = 403, description = "the token lacks the submitter role", body = ErrorBody),
-        (status = 409, description = "the Idempotency-Key was used with another body", body = ErrorBody),
-        (status = 413, description = "body too large", body = ErrorBody),
-        (status = 422, description = "invalid study, field named", body = ErrorBody),
-        (status = 500, description = "internal error", body = ErrorBody)),
+        (status = 400, description = "malformed JSON or Idempotency-Key", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 401, description = "missing or wrong bearer token", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 403, description = "the token lacks the submitter role", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 409, description = "the Idempotency-Key was used with another body", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 413, description = "body too large", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 422, description = "invalid study, field named", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 500, description = "internal error", body = ErrorBody, content_type = "application/problem+json")),
     security(("bearer" = [])))]
 pub async fn create(
     State(app): State<Arc<App>>,
@@ -118,8 +120,8 @@ fn idempotency_key(headers: &axum::http::HeaderMap) -> Result<Option<String>, Ap
 /// Every study, oldest first.
 #[utoipa::path(get, path = "/v1/studies", tag = "studies",
     responses((status = 200, description = "every study", body = Vec<StudySummary>),
-        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
-        (status = 500, description = "internal error", body = ErrorBody)))]
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 500, description = "internal error", body = ErrorBody, content_type = "application/problem+json")))]
 pub async fn list(State(app): State<Arc<App>>) -> Result<Json<Vec<StudySummary>>, ApiError> {
     let mut c = app.sched.store().read().await?;
     let mut out = Vec::new();
@@ -134,9 +136,9 @@ pub async fn list(State(app): State<Arc<App>>) -> Result<Json<Vec<StudySummary>>
 #[utoipa::path(get, path = "/v1/studies/{id}", tag = "studies",
     params(("id" = String, Path, description = "study id")),
     responses((status = 200, description = "the study", body = StudySummary),
-        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
-        (status = 404, description = "no such study", body = ErrorBody),
-        (status = 500, description = "internal error", body = ErrorBody)))]
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 404, description = "no such study", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 500, description = "internal error", body = ErrorBody, content_type = "application/problem+json")))]
 pub async fn get(
     State(app): State<Arc<App>>,
     Path(id): Path<String>,
@@ -150,9 +152,9 @@ pub async fn get(
 #[utoipa::path(get, path = "/v1/studies/{id}/designs", tag = "studies",
     params(("id" = String, Path, description = "study id")),
     responses((status = 200, description = "the designs", body = Vec<DesignView>),
-        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
-        (status = 404, description = "no such study", body = ErrorBody),
-        (status = 500, description = "internal error", body = ErrorBody)))]
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 404, description = "no such study", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 500, description = "internal error", body = ErrorBody, content_type = "application/problem+json")))]
 pub async fn list_designs(
     State(app): State<Arc<App>>,
     Path(id): Path<String>,
@@ -171,9 +173,9 @@ pub async fn list_designs(
 #[utoipa::path(get, path = "/v1/studies/{id}/designs/{index}", tag = "studies",
     params(("id" = String, Path, description = "study id"), ("index" = u32, Path, description = "design index")),
     responses((status = 200, description = "the design with its evaluation, report and jobs", body = DesignView),
-        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
-        (status = 404, description = "no such study or design", body = ErrorBody),
-        (status = 500, description = "internal error", body = ErrorBody)))]
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 404, description = "no such study or design", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 500, description = "internal error", body = ErrorBody, content_type = "application/problem+json")))]
 pub async fn get_design(
     State(app): State<Arc<App>>,
     Path((id, index)): Path<(String, String)>,
@@ -222,9 +224,9 @@ pub async fn get_design(
 #[utoipa::path(get, path = "/v1/studies/{id}/iterations", tag = "studies",
     params(("id" = String, Path, description = "study id")),
     responses((status = 200, description = "the optimizer's calls", body = Vec<IterationView>),
-        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
-        (status = 404, description = "no such study", body = ErrorBody),
-        (status = 500, description = "internal error", body = ErrorBody)))]
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 404, description = "no such study", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 500, description = "internal error", body = ErrorBody, content_type = "application/problem+json")))]
 pub async fn iterations(
     State(app): State<Arc<App>>,
     Path(id): Path<String>,
@@ -255,10 +257,10 @@ pub async fn iterations(
 #[utoipa::path(post, path = "/v1/studies/{id}/cancel", tag = "studies",
     params(("id" = String, Path, description = "study id")),
     responses((status = 200, description = "the cancelled study", body = StudySummary),
-        (status = 401, description = "missing or wrong bearer token", body = ErrorBody),
-        (status = 404, description = "no such study", body = ErrorBody),
-        (status = 409, description = "the study is not running", body = ErrorBody),
-        (status = 500, description = "internal error", body = ErrorBody)),
+        (status = 401, description = "missing or wrong bearer token", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 404, description = "no such study", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 409, description = "the study is not running", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 500, description = "internal error", body = ErrorBody, content_type = "application/problem+json")),
     security(("bearer" = [])))]
 pub async fn cancel(
     State(app): State<Arc<App>>,
@@ -268,6 +270,27 @@ pub async fn cancel(
     let mut c = app.sched.store().read().await?;
     let (st, spec) = study(&app, &mut c, &id).await?;
     Ok(Json(summary(&app, &mut c, &st, &spec).await?))
+}
+
+/// Clear a study's analysis pin (admin: the main token only). A study's first
+/// result from a versioned worker pins it to that build, and its jobs then go only
+/// to workers of that build; after an upgrade of every worker, or a pin that was a
+/// mistake, this lets the study go on with the workers there are. The designs
+/// stored so far keep their recorded build (each done job's `analysis`).
+#[utoipa::path(post, path = "/v1/studies/{id}/unpin", tag = "studies",
+    params(("id" = String, Path, description = "study id")),
+    responses((status = 200, description = "pin cleared (was: the build it was pinned to)", body = UnpinAnswer),
+        (status = 401, description = "missing or wrong bearer token", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 403, description = "the token lacks the admin role (only the main token has it)", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 404, description = "no such study", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 500, description = "internal error", body = ErrorBody, content_type = "application/problem+json")),
+    security(("bearer" = [])))]
+pub async fn unpin(
+    State(app): State<Arc<App>>,
+    Path(id): Path<String>,
+) -> Result<Json<UnpinAnswer>, ApiError> {
+    let was = app.sched.unpin(&id).await?;
+    Ok(Json(UnpinAnswer { study: id, was }))
 }
 
 /// Export format.
@@ -291,10 +314,10 @@ fn csv_field(s: &str) -> String {
     params(("id" = String, Path, description = "study id"), ExportQuery),
     responses((status = 200, description = "JSON (study, spec, designs) or CSV (one row per design)",
             content((ExportView = "application/json"), (String = "text/csv"))),
-        (status = 400, description = "format is not csv or json", body = ErrorBody),
-        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
-        (status = 404, description = "no such study", body = ErrorBody),
-        (status = 500, description = "internal error", body = ErrorBody)))]
+        (status = 400, description = "format is not csv or json", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 404, description = "no such study", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 500, description = "internal error", body = ErrorBody, content_type = "application/problem+json")))]
 pub async fn export(
     State(app): State<Arc<App>>,
     Path(id): Path<String>,

@@ -1,7 +1,7 @@
 //! Completions, group-committed: each is queued, and whoever takes the write lock
 //! next stores every queued completion in one transaction and answers each of them.
 
-use rotor_api::{JobResult, JobState};
+use rotor_api::{JobResult, JobState, UNVERSIONED_ANALYSIS};
 use std::collections::HashMap;
 use tracing::Instrument;
 
@@ -10,7 +10,7 @@ use super::live::{LeaseHold, LiveJob, Refusal};
 use super::state::Effects;
 use super::{SchedError, Scheduler, locked, now_ms};
 use crate::optimize::Outcome;
-use crate::store::{Conn, designs, jobs};
+use crate::store::{Conn, designs, jobs, studies};
 use crate::study_problem;
 
 /// A completion waiting for the write lock.
@@ -228,6 +228,21 @@ impl Scheduler {
                 job.study, hold.analysis
             )));
         }
+        if let Some(why) = self.malformed(tx, fx, &job, &r.output).await? {
+            let reason = format!("invalid {} output: {why}", job.kind_name());
+            let status = self
+                .give_up_or_retry(tx, fx, &job, &hold, &reason, true)
+                .await?;
+            fx.count("invalid_outputs", 1.0);
+            let then = match status {
+                ReportStatus::Requeued => "counted as a failed attempt; the job is requeued",
+                _ => "counted as its last failed attempt; the design failed",
+            };
+            tracing::warn!(job = id, study = %job.study, reason, "output refused");
+            return Err(SchedError::InvalidOutput(format!(
+                "job {id}: {reason} ({then})"
+            )));
+        }
         let now = now_ms();
         let open = jobs::mark_done(
             tx,
@@ -249,7 +264,10 @@ impl Scheduler {
         }
         stored.insert(id, hold.lease_id.clone());
         fx.done.push(id);
-        if pinned.is_none() {
+        if pinned.is_none() && &*hold.analysis != UNVERSIONED_ANALYSIS {
+            // A build that names itself pins the study; "unversioned" cannot, or
+            // no real worker would get the study's jobs again.
+            studies::pin(tx, &job.study, &hold.analysis).await?;
             fx.pins.push((job.study.clone(), hold.analysis.clone()));
         }
         let span = tracing::info_span!("job", job = job.id, study = %job.study,
@@ -258,6 +276,34 @@ impl Scheduler {
             .instrument(span)
             .await?;
         Ok(ReportStatus::Accepted)
+    }
+
+    /// Why `output` is not what `job`'s stage produces, if it is not: a built-in
+    /// intermediate stage's output type (`rotor_physics::recipe::check_stage_output`),
+    /// or for the design's last job an evaluation of this study (its shape and its
+    /// constraints' names; the values are judged when it is stored).
+    async fn malformed(
+        &self,
+        tx: &mut Conn,
+        fx: &mut Effects,
+        job: &LiveJob,
+        output: &serde_json::Value,
+    ) -> Result<Option<String>, SchedError> {
+        if !job.is_last {
+            return Ok(rotor_physics::recipe::check_stage_output(job.stage, output).err());
+        }
+        let Some(st) = self.take_study(tx, fx, &job.study).await? else {
+            return Err(SchedError::Internal("job without study".into()));
+        };
+        let why = st
+            .history
+            .get(job.design_idx as usize)
+            .map(|e| study_problem::check_evaluation(&st.spec, &e.variables, output))
+            .and_then(|r| r.err())
+            .filter(|e| e.is_malformed())
+            .map(|e| e.to_string());
+        fx.studies.insert(st.id.clone(), st);
+        Ok(why)
     }
 
     /// Stores an accepted output's consequences: for the design's last job, its

@@ -306,7 +306,9 @@ impl Scheduler {
         Ok(status)
     }
 
-    async fn give_up_or_retry(
+    /// Counts a failed attempt of `job`: requeued while attempts remain (and the
+    /// failure is `retryable`), else the job and its design fail with `reason`.
+    pub(super) async fn give_up_or_retry(
         &self,
         c: &mut Conn,
         fx: &mut Effects,

@@ -104,9 +104,10 @@ pub(crate) struct Live {
     /// Round-robin order of the studies with live jobs: the front leases next.
     turns: VecDeque<Arc<str>>,
     /// The analysis build each study is pinned to: the build of its first stored
-    /// result (after a restart, read back from the stored jobs). Its jobs then go
-    /// to that build only, so a study's evaluations never mix builds of the
-    /// analysis; before any result, a lease that vanishes binds nothing.
+    /// result from a versioned worker (stored in `studies.analysis`, read back
+    /// after a restart). Its jobs then go to that build only, so a study's
+    /// evaluations never mix builds of the analysis; before any result, a lease
+    /// that vanishes binds nothing, and an unversioned result pins nothing.
     pins: HashMap<Arc<str>, Arc<str>>,
 }
 
@@ -137,6 +138,11 @@ impl Live {
     /// (the first stored result, or recovery).
     pub fn pin(&mut self, study: Arc<str>, analysis: Arc<str>) {
         self.pins.entry(study).or_insert(analysis);
+    }
+
+    /// Clears `study`'s pin.
+    pub fn unpin(&mut self, study: &str) {
+        self.pins.remove(study);
     }
 
     /// The analysis build `study` is pinned to, if a result of it is stored.

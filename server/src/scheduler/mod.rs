@@ -66,6 +66,10 @@ pub enum SchedError {
     /// The state does not allow the request.
     #[error("{0}")]
     Conflict(String),
+    /// A job's output does not have its stage's shape (refused, counted as a failed
+    /// attempt of the job).
+    #[error("{0}")]
+    InvalidOutput(String),
     /// The request contradicts itself (e.g. a job id that differs from the path's).
     #[error("{message}")]
     BadRequest { field: String, message: String },
@@ -329,7 +333,7 @@ impl Scheduler {
         for id in studies::running_ids(&mut tx).await? {
             self.advance(&mut tx, &mut fx, &id).await?;
         }
-        let pins = jobs::analyses(&mut tx).await?;
+        let pins = studies::pins(&mut tx).await?;
         tx.commit().await?;
         {
             let mut live = locked(&self.live);
@@ -344,6 +348,24 @@ impl Scheduler {
             "recovered from the database (leases do not survive a restart)"
         );
         Ok(())
+    }
+
+    /// Clears study `id`'s analysis pin (the admin route `POST
+    /// /v1/studies/{id}/unpin`): its next result from a versioned worker pins it
+    /// again, possibly to another build. The build it was pinned to, if any.
+    pub async fn unpin(&self, id: &str) -> Result<Option<String>, SchedError> {
+        let _w = self.write_lock.lock().await;
+        let mut tx = self.store.write().await?;
+        if studies::get(&mut tx, id).await?.is_none() {
+            return Err(SchedError::NotFound(format!("no study with id {id:?}")));
+        }
+        let was = studies::unpin(&mut tx, id).await?;
+        tx.commit().await?;
+        locked(&self.live).unpin(id);
+        // Jobs another build's workers were kept from are theirs to take now.
+        self.ready.notify_waiters();
+        tracing::warn!(study = %id, was = ?was, "analysis pin cleared");
+        Ok(was)
     }
 
     /// The analysis build study `id` is pinned to (see `live.rs`), if any.

@@ -249,13 +249,3 @@ pub async fn counts(
     .await?;
     super::named_counts(rows)
 }
-
-/// The analysis build each study's stored outputs came from (the pins a restart
-/// recovers), one per study.
-pub async fn analyses(c: &mut Conn) -> Result<Vec<(String, String)>, StoreError> {
-    sqlx::query_as::<_, (String, String)>(
-        "SELECT study_id, MIN(analysis) FROM jobs WHERE analysis IS NOT NULL GROUP BY study_id",
-    )
-    .fetch_all(c)
-    .await
-}

@@ -140,3 +140,36 @@ pub async fn finish(
     .await?;
     Ok(())
 }
+
+/// The analysis build of every pinned study (what a restart recovers).
+pub async fn pins(c: &mut Conn) -> Result<Vec<(String, String)>, StoreError> {
+    sqlx::query_as::<_, (String, String)>(
+        "SELECT id, analysis FROM studies WHERE analysis IS NOT NULL",
+    )
+    .fetch_all(c)
+    .await
+}
+
+/// Pins study `id` to analysis build `analysis` unless it is pinned already.
+pub async fn pin(c: &mut Conn, id: &str, analysis: &str) -> Result<(), StoreError> {
+    sqlx::query("UPDATE studies SET analysis = ?2 WHERE id = ?1 AND analysis IS NULL")
+        .bind(id)
+        .bind(analysis)
+        .execute(c)
+        .await?;
+    Ok(())
+}
+
+/// Clears study `id`'s pin; the build it was pinned to, if any.
+pub async fn unpin(c: &mut Conn, id: &str) -> Result<Option<String>, StoreError> {
+    let was: Option<Option<String>> =
+        sqlx::query_scalar("SELECT analysis FROM studies WHERE id = ?1")
+            .bind(id)
+            .fetch_optional(&mut *c)
+            .await?;
+    sqlx::query("UPDATE studies SET analysis = NULL WHERE id = ?1")
+        .bind(id)
+        .execute(c)
+        .await?;
+    Ok(was.flatten())
+}
