@@ -53,6 +53,11 @@ struct ServiceArgs {
     /// free (for batch allocations, e.g. a Slurm job; default: run until SIGTERM).
     #[arg(long, value_name = "N")]
     idle_exit_s: Option<f64>,
+    /// Design set-ups (tuned blade, modal model) kept between jobs, least recently
+    /// used dropped first; 0 builds them for every job (as before the cache; for
+    /// benchmarks). The results are the same bit for bit either way.
+    #[arg(long, value_name = "N", default_value_t = service::cache::CONTEXTS)]
+    stage_cache: usize,
 }
 
 /// Single analyses on a study file.
@@ -113,6 +118,14 @@ fn serve(a: ServiceArgs) -> anyhow::Result<()> {
                 .analysis_id
                 .unwrap_or_else(|| rotor_worker::ANALYSIS_ID.to_string()),
             idle_exit,
+            cache: Arc::new(service::StageCache::with_capacity(
+                a.stage_cache,
+                if a.stage_cache == 0 {
+                    0
+                } else {
+                    service::cache::BASELINES
+                },
+            )),
         },
         stop,
     )

@@ -7,7 +7,7 @@
 //!   loads of the design, and the peak-to-peak root loads of the study's baseline
 //!   design (Eqs. 6-7 need them): when the design is not the baseline, the stage
 //!   trims the baseline too, so that every output depends on its input only
-//!   (nothing is cached between jobs) → [`TrimStageOutput`];
+//!   (a worker may keep it between jobs, [`SharedInputs`]) → [`TrimStageOutput`];
 //! - [`perturb_stage`]: one of the ten ± perturbations of u, w, q, θ1s, θ0 about the
 //!   trim, the rotor's response and inflow re-solved, aircraft loads about the CG →
 //!   [`PerturbStageOutput`];
@@ -15,7 +15,8 @@
 //!   pairs, T_F both ways, objective ζ_P and the behaviour constraints →
 //!   `rotor_api::Evaluation` with [`Diagnostics`].
 //!
-//! [`run_stage`] decodes a `JobInput` and calls the stage; [`evaluate`] runs the
+//! [`run_stage`] decodes a `JobInput` and calls the stage ([`run_stage_with`]: with
+//! the set-up and baseline loads from a [`SharedInputs`], e.g. a cache); [`evaluate`] runs the
 //! three stages in one process, handing each output on as `serde_json::Value`
 //! exactly as the coordinator does, so both give the same `Evaluation` bit for bit.
 //! The constraint definitions, the case-1 baseline numbers, the convergence and
@@ -24,6 +25,7 @@
 mod assemble;
 mod context;
 mod perturb_stage;
+mod shared;
 mod trim_stage;
 
 pub use assemble::{
@@ -34,7 +36,10 @@ pub use context::DesignContext;
 pub use perturb_stage::{
     PerturbStageOutput, paper_loads, perturb_stage, perturbation_of, rotor_perturbation,
 };
-pub use trim_stage::{BaselineLoads, ModeFrequency, TrimStageOutput, trim_stage};
+pub use shared::{Fresh, SharedInputs};
+pub use trim_stage::{
+    BaselineLoads, ModeFrequency, TrimStageOutput, baseline_loads, trim_stage, trim_stage_with,
+};
 
 use std::collections::BTreeMap;
 
@@ -92,6 +97,17 @@ pub enum RecipeError {
 /// (`StudySpec::with_parameters`), so every stage — the baseline root loads of the
 /// trim stage included — sees the study with those parameters.
 pub fn run_stage(input: &JobInput) -> Result<serde_json::Value, RecipeError> {
+    run_stage_with(input, &Fresh)
+}
+
+/// [`run_stage`] with the design's set-up and the baseline root loads from
+/// `shared` (e.g. a worker's cache of them, kept between the jobs of a design):
+/// the same output, bit for bit, as long as `shared` keeps [`SharedInputs`]'
+/// contract.
+pub fn run_stage_with(
+    input: &JobInput,
+    shared: &impl SharedInputs,
+) -> Result<serde_json::Value, RecipeError> {
     let bad = |reason: String| RecipeError::BadInput {
         stage: input.stage,
         reason,
@@ -109,8 +125,9 @@ pub fn run_stage(input: &JobInput) -> Result<serde_json::Value, RecipeError> {
                     input.parents.len()
                 )));
             }
-            let ctx = DesignContext::new(&study, &input.design.variables)?;
-            to_json("trim stage output", &trim_stage(&ctx)?)
+            let ctx = shared.context(&study, &input.design.variables)?;
+            let out = trim_stage_with(&ctx, |spec| shared.baseline_loads(spec))?;
+            to_json("trim stage output", &out)
         }
         Stage::Perturb { index } => {
             let [parent] = input.parents.as_slice() else {
@@ -120,7 +137,7 @@ pub fn run_stage(input: &JobInput) -> Result<serde_json::Value, RecipeError> {
                 )));
             };
             let trim: TrimStageOutput = from_json("trim stage output", parent)?;
-            let ctx = DesignContext::new(&study, &input.design.variables)?;
+            let ctx = shared.context(&study, &input.design.variables)?;
             to_json("perturb stage output", &perturb_stage(&ctx, &trim, index)?)
         }
         Stage::Assemble => {

@@ -12,6 +12,7 @@ use crate::rotor::{
 use crate::setup::analysis::{rotor_speed, stability_options};
 use crate::setup::{DesignValues, RotorSetup, rotor_setup};
 use crate::stability::{StabilityReport, stability_at_trim};
+use rotor_api::StudySpec;
 
 /// Rotating natural frequency of one basis mode (the modal model's, in vacuo).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -99,6 +100,31 @@ fn mode_frequencies(model: &RotorModel) -> Vec<ModeFrequency> {
 /// Trims the design, analyses its stability and root loads, and (unless the
 /// design is the baseline) trims the baseline design for its root loads.
 pub fn trim_stage(ctx: &DesignContext) -> Result<TrimStageOutput, RecipeError> {
+    trim_stage_with(ctx, |spec| baseline_loads(spec).map(Box::new))
+}
+
+/// The peak-to-peak root loads M_yRB, M_xRB (m0Ω²R³, Eqs. 6-7) of `spec`'s
+/// baseline design (every variable at its baseline), with its trim's iterations.
+pub fn baseline_loads(spec: &StudySpec) -> Result<BaselineLoads, RecipeError> {
+    let b = rotor_setup(spec, &spec.baseline_design())?;
+    let t = trimmed(&b, "baseline design")?;
+    Ok(BaselineLoads {
+        peak_to_peak: peak_to_peak(&b, &t.state),
+        trim_iterations: t.iterations,
+        trim_residual_norm: t.residual_norm,
+    })
+}
+
+/// [`trim_stage`] with the baseline design's root loads from `baseline` (called
+/// only when the design is not the baseline; it must return what
+/// [`baseline_loads`] does, e.g. a cached copy of it).
+pub fn trim_stage_with<B>(
+    ctx: &DesignContext,
+    baseline: impl FnOnce(&StudySpec) -> Result<B, RecipeError>,
+) -> Result<TrimStageOutput, RecipeError>
+where
+    B: std::ops::Deref<Target = BaselineLoads>,
+{
     let s = &ctx.setup;
     let solved = trimmed(s, "design")?;
     let state = &solved.state;
@@ -118,13 +144,7 @@ pub fn trim_stage(ctx: &DesignContext) -> Result<TrimStageOutput, RecipeError> {
             trim_residual_norm: solved.residual_norm,
         }
     } else {
-        let b = rotor_setup(&ctx.spec, &ctx.spec.baseline_design())?;
-        let t = trimmed(&b, "baseline design")?;
-        BaselineLoads {
-            peak_to_peak: peak_to_peak(&b, &t.state),
-            trim_iterations: t.iterations,
-            trim_residual_norm: t.residual_norm,
-        }
+        baseline(&ctx.spec)?.clone()
     };
     Ok(TrimStageOutput {
         values: ctx.values.clone(),

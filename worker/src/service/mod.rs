@@ -4,6 +4,7 @@
 //! several are finished); back off while the coordinator is away; on SIGTERM finish
 //! the jobs in hand and stop.
 
+pub mod cache;
 pub mod config;
 pub mod external;
 
@@ -18,6 +19,7 @@ use std::sync::mpsc;
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
+pub use cache::StageCache;
 pub use config::{ExternalCommand, WorkerConfig};
 
 /// How the service runs.
@@ -42,6 +44,9 @@ pub struct ServiceOptions {
     /// this long (`--idle-exit-s`), so that a batch allocation is not held idle.
     /// A coordinator that cannot be reached does not count as an empty queue.
     pub idle_exit: Option<Duration>,
+    /// The set-ups and baseline loads kept between jobs ([`StageCache`]), shared
+    /// by the runner threads.
+    pub cache: Arc<StageCache>,
 }
 
 /// Runs the service until `stop` is set, then returns once every thread has
@@ -102,7 +107,14 @@ pub fn run(opts: ServiceOptions, stop: Arc<AtomicBool>) -> anyhow::Result<()> {
     // The runners are gone: the poster delivers what they left, then sees its
     // channel closed.
     let _ = poster.join();
-    tracing::info!("worker stopped");
+    let c = opts.cache.stats();
+    tracing::info!(
+        set_up_hits = c.context_hits,
+        set_up_misses = c.context_misses,
+        baseline_hits = c.baseline_hits,
+        baseline_misses = c.baseline_misses,
+        "worker stopped"
+    );
     match fatal {
         Ok(Err(e)) => Err(anyhow::anyhow!(e)),
         Ok(Ok(())) => Ok(()),
@@ -311,7 +323,7 @@ fn execute(opts: &ServiceOptions, lease: &Lease) -> Outcome {
                 },
             }
         }
-        _ => match rotor_physics::recipe::run_stage(&input) {
+        _ => match rotor_physics::recipe::run_stage_with(&input, opts.cache.as_ref()) {
             Ok(v) => Outcome::Output(v),
             // The recipe's errors are properties of the design or of this build:
             // another attempt would fail the same way.
