@@ -208,18 +208,25 @@ pub fn balance_using(
     };
     let mut out = vec![0.0; output_len(n)];
     let mut bf = vec![(0.0, 0.0, 0.0); nc];
+    // d(output row)/dx at one azimuth, every entry rewritten at each azimuth.
+    let mut dout_dx = if jacobian {
+        DMatrix::zeros(n + 6, nx)
+    } else {
+        DMatrix::zeros(0, 0)
+    };
     for j in 0..np {
         let psi = azimuth(j, np);
         let (q, qd, qdd) = state.at(psi);
         for (c, b) in bf.iter_mut().enumerate() {
             *b = basis_function(c, psi);
         }
-        let (outputs, jac) = if jacobian {
-            let lin = linearize_with(model, &q, &qd, &qdd, psi, cond, &options, method);
-            (lin.outputs.as_slice().to_vec(), Some(lin.jacobian))
+        let lin;
+        let (outputs, jac): (&[f64], _) = if jacobian {
+            lin = linearize_with(model, &q, &qd, &qdd, psi, cond, &options, method);
+            (lin.outputs.as_slice(), Some(&lin.jacobian))
         } else {
             evaluate_into(model, &q, &qd, &qdd, psi, cond, &mut out);
-            (out.clone(), None)
+            (&out, None)
         };
         for c in 0..nc {
             let wb = weight(c, np) * bf[c].0;
@@ -233,7 +240,6 @@ pub fn balance_using(
         let Some(jac) = jac else { continue };
         // d(output row)/dx_{c',l} = J_q b + J_q̇ b' + J_q̈ b'' (whole blocks
         // at a time, without per-entry index checks).
-        let mut dout_dx = DMatrix::zeros(n + 6, nx);
         let (jq, jqd, jqdd) = (jac.columns(0, n), jac.columns(n, n), jac.columns(2 * n, n));
         for (cp, &(b, db, ddb)) in bf.iter().enumerate() {
             let mut block = dout_dx.columns_mut(cp * n, n);

@@ -275,13 +275,16 @@ impl PeriodicSystem {
         let mut a = self.coefficients[0].clone();
         let s = self.samples.len();
         let highest = (s - 1) / 2;
+        // In place, entry by entry: the same products and sums as `a += &c * co`
+        // without a temporary matrix per term.
         for h in 1..=highest {
             let (si, co) = (h as f64 * psi).sin_cos();
-            a += &self.coefficients[2 * h - 1] * co;
-            a += &self.coefficients[2 * h] * si;
+            a.zip_apply(&self.coefficients[2 * h - 1], |x, c| *x += c * co);
+            a.zip_apply(&self.coefficients[2 * h], |x, c| *x += c * si);
         }
         if s.is_multiple_of(2) {
-            a += &self.coefficients[2 * highest + 1] * (0.5 * s as f64 * psi).cos();
+            let co = (0.5 * s as f64 * psi).cos();
+            a.zip_apply(&self.coefficients[2 * highest + 1], |x, c| *x += c * co);
         }
         a
     }

@@ -219,6 +219,7 @@ fn differenced_loads(
     let n = model.n_modes();
     let m = output_len(n);
     let base = ModalSums::new(model, q, qd, qdd);
+    let mut moved = base.clone();
     let mut f0 = vec![0.0; m];
     loads_from_sums(model, &base, psi, cond, &mut f0);
     let mut jac = DMatrix::zeros(m, 3 * n + N_PARAMS);
@@ -242,14 +243,14 @@ fn differenced_loads(
         // The steps as represented, so that the sums and the coordinates agree.
         x[j] = xj + h;
         let hp = x[j] - xj;
-        let s = base.moved(model, l, hp, rate, &x[..n], &x[n..], qdd);
-        loads_from_sums(model, &s, psi, cond, &mut fp);
+        base.moved_into(&mut moved, model, l, hp, rate, &x[..n], &x[n..], qdd);
+        loads_from_sums(model, &moved, psi, cond, &mut fp);
         let mut hm = 0.0;
         if central {
             x[j] = xj - h;
             hm = xj - x[j];
-            let s = base.moved(model, l, -hm, rate, &x[..n], &x[n..], qdd);
-            loads_from_sums(model, &s, psi, cond, &mut fm);
+            base.moved_into(&mut moved, model, l, -hm, rate, &x[..n], &x[n..], qdd);
+            loads_from_sums(model, &moved, psi, cond, &mut fm);
         }
         x[j] = xj;
         column(&mut jac, j, hp, hm, &fp, &fm);

@@ -71,11 +71,13 @@ impl ModalSums {
         }
     }
 
-    /// The sums after q_l (`rate` false) or q̇_l (`rate` true) moved by `h`;
-    /// `q`, `qd`, `qdd` are the moved coordinates.
+    /// The sums after q_l (`rate` false) or q̇_l (`rate` true) moved by `h`,
+    /// written into `out` (whose buffers are reused: a linearization moves each
+    /// of 2N coordinates twice); `q`, `qd`, `qdd` are the moved coordinates.
     #[allow(clippy::too_many_arguments)]
-    pub(super) fn moved(
+    pub(super) fn moved_into(
         &self,
+        out: &mut Self,
         model: &RotorModel,
         l: usize,
         h: f64,
@@ -83,9 +85,14 @@ impl ModalSums {
         q: &[f64],
         qd: &[f64],
         qdd: &[f64],
-    ) -> Self {
+    ) {
         let n = self.n;
-        let mut s = self.clone();
+        out.n = n;
+        out.jets.clone_from(&self.jets);
+        out.g.clone_from(&self.g);
+        out.gd.clone_from(&self.gd);
+        out.trig.clone_from(&self.trig);
+        let s = out;
         for (i, p) in model.points().iter().enumerate() {
             let sh = &p.shapes[l];
             let j = &mut s.jets[i];
@@ -112,7 +119,6 @@ impl ModalSums {
                 *t = trig(j);
             }
         }
-        s
     }
 }
 
