@@ -64,9 +64,12 @@ fn start_server(db: &Path) -> (Child, String) {
     (child, url)
 }
 
+/// A design as the bench compares it: its variables (name, value) and objective.
+type DesignPoint = (Vec<(String, f64)>, Option<f64>);
+
 /// One study through the coordinator with one worker keeping `cache` set-ups:
 /// the worker's CPU seconds and the designs (variables, objective).
-fn service(spec: &StudySpec, cache: usize) -> (f64, Vec<(Vec<(String, f64)>, Option<f64>)>) {
+fn service(spec: &StudySpec, cache: usize) -> (f64, Vec<DesignPoint>) {
     let dir = tempfile::tempdir().unwrap();
     let (mut server, url) = start_server(&dir.path().join("bench.db"));
     let client = Client::new(&url, Some(TOKEN.into()));
@@ -110,7 +113,7 @@ fn service(spec: &StudySpec, cache: usize) -> (f64, Vec<(Vec<(String, f64)>, Opt
 
 /// One `rotor-worker evaluate --json` per design: summed CPU seconds and how many
 /// objectives equal the service's bit for bit.
-fn direct(study: &Path, designs: &[(Vec<(String, f64)>, Option<f64>)]) -> (f64, usize) {
+fn direct(study: &Path, designs: &[DesignPoint]) -> (f64, usize) {
     let before = children_cpu();
     let mut same = 0;
     for (vars, objective) in designs {

@@ -1,0 +1,119 @@
+#!/usr/bin/env python3
+"""Case 1 (or any study) with 1 and 2 workers, alternately, in one call (issue 19).
+
+For each run: the wall time of `rotor run STUDY --workers N --new`, and from the
+jobs and designs the run stored (SQLite, read with Python's sqlite3):
+
+  work W      the sum of every done job's time (finished_ms - leased_ms);
+  path P      the critical path of the job graph: for each optimizer step, the
+              longest trim -> perturbation -> assembly chain of the designs it
+              proposed, summed over the steps (designs of one step are
+              independent; each step waits for the previous one's evaluation);
+  gaps G      the coordinator's time between a step's last job and the next
+              step's first lease (optimizer, storing, leasing);
+  bound B(n)  the least wall time n workers could take with these job times:
+              per step max(longest chain, step work / n), summed, plus G and the
+              time before the first lease.
+
+It prints each run, the medians, the ratio of the 1-worker to the 2-worker wall
+time, and how far each run is from its bound. Usage:
+
+  bench/speedup.py [--study studies/case1-soft-inplane.toml] [--rounds 3]
+                   [--bin target/release]
+"""
+import argparse
+import json
+import os
+import sqlite3
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def analyse(db):
+    c = sqlite3.connect(db)
+    (study_id, created) = c.execute(
+        "SELECT id, created_ms FROM studies ORDER BY seq DESC LIMIT 1").fetchone()
+    jobs = c.execute(
+        "SELECT design_idx, node, kind, parents, leased_ms, finished_ms FROM jobs "
+        "WHERE study_id = ? AND state = 'done'", (study_id,)).fetchall()
+    steps = dict(c.execute(
+        "SELECT idx, step_seq FROM designs WHERE study_id = ?", (study_id,)).fetchall())
+    by_design = {}
+    for d, node, kind, parents, leased, finished in jobs:
+        by_design.setdefault(d, {})[node] = (json.loads(parents), leased, finished)
+    groups = {}
+    for d, nodes in by_design.items():
+        # Longest chain through the design's graph (parents before children).
+        finish = {}
+        for node in sorted(nodes):
+            parents, leased, done = nodes[node]
+            finish[node] = (done - leased) + max((finish[p] for p in parents), default=0)
+        g = groups.setdefault(steps[d], {"path": 0, "work": 0, "first": None, "last": 0})
+        g["path"] = max(g["path"], max(finish.values()))
+        g["work"] += sum(done - leased for _, leased, done in nodes.values())
+        first = min(leased for _, leased, _ in nodes.values())
+        g["first"] = first if g["first"] is None else min(g["first"], first)
+        g["last"] = max(g["last"], max(done for _, _, done in nodes.values()))
+    order = sorted(groups)
+    gaps = groups[order[0]]["first"] - created
+    for a, b in zip(order, order[1:]):
+        gaps += max(0, groups[b]["first"] - groups[a]["last"])
+    work = sum(g["work"] for g in groups.values())
+    path = sum(g["path"] for g in groups.values())
+
+    def bound(n):
+        return sum(max(g["path"], g["work"] / n) for g in groups.values()) + gaps
+
+    designs = len(by_design)
+    return {"designs": designs, "jobs": len(jobs), "work_s": work / 1e3,
+            "path_s": path / 1e3, "gaps_s": gaps / 1e3,
+            "bound1_s": bound(1) / 1e3, "bound2_s": bound(2) / 1e3}
+
+
+def run(bin_dir, study, workers, db):
+    t0 = time.monotonic()
+    subprocess.run([os.path.join(bin_dir, "rotor"), "run", study, "--workers", str(workers),
+                    "--db", db, "--new", "--json"], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+    return time.monotonic() - t0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--study", default="studies/case1-soft-inplane.toml")
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--bin", default="target/release")
+    a = ap.parse_args()
+    tmp = tempfile.mkdtemp(prefix="rotor-speedup-")
+    walls = {1: [], 2: []}
+    try:
+        load = open("/proc/loadavg").read().split()[:3]
+    except OSError:
+        load = ["?"]
+    print(f"# {a.study}, {a.rounds} rounds of 1 then 2 workers; {os.cpu_count()} cores, "
+          f"load {' '.join(load)} at start")
+    print("workers  wall_s  designs  jobs  work_s  path_s  gaps_s  bound_s  wall/bound")
+    for r in range(a.rounds):
+        for n in (1, 2):
+            db = os.path.join(tmp, f"run-{r}-{n}.db")
+            wall = run(a.bin, a.study, n, db)
+            s = analyse(db)
+            b = s[f"bound{n}_s"]
+            walls[n].append((wall, b))
+            print(f"{n:7d}  {wall:6.2f}  {s['designs']:7d}  {s['jobs']:4d}  {s['work_s']:6.2f}  "
+                  f"{s['path_s']:6.2f}  {s['gaps_s']:6.2f}  {b:7.2f}  {wall / b:10.3f}")
+            sys.stdout.flush()
+    m1 = statistics.median(w for w, _ in walls[1])
+    m2 = statistics.median(w for w, _ in walls[2])
+    b2 = statistics.median(b for _, b in walls[2])
+    b1 = statistics.median(b for _, b in walls[1])
+    print(f"median wall: 1 worker {m1:.2f} s, 2 workers {m2:.2f} s; ratio {m1 / m2:.2f}x")
+    print(f"median bound: 1 worker {b1:.2f} s, 2 workers {b2:.2f} s; "
+          f"2-worker run at {m2 / b2:.2f}x its bound; bound ratio {m1 / b2:.2f}x")
+
+
+if __name__ == "__main__":
+    main()
