@@ -11,12 +11,15 @@ jobs and designs the run stored (SQLite, read with Python's sqlite3):
               independent; each step waits for the previous one's evaluation);
   gaps G      the coordinator's time between a step's last job and the next
               step's first lease (optimizer, storing, leasing);
-  bound B(n)  the least wall time n workers could take with these job times:
-              per step max(longest chain, step work / n), summed, plus G and the
-              time before the first lease.
+  bound B(n)  the least time n workers could take with these job times: per
+              step of one design, each level of its graph in max(longest job,
+              level work / n); per step of several, max(longest chain, step
+              work / n); summed, plus G and the time before the first lease.
 
-It prints each run, the medians, the ratio of the 1-worker to the 2-worker wall
-time, and how far each run is from its bound. Usage:
+It prints each run (the process's wall time, and the study's: from its creation
+to its last job's end, which the ratio and the bound use), the medians, the ratio
+of the 1-worker to the 2-worker study time, and how far each run is from its
+bound. Usage:
 
   bench/speedup.py [--study studies/case1-soft-inplane.toml] [--rounds 3]
                    [--bin target/release]
@@ -48,10 +51,17 @@ def analyse(db):
     for d, nodes in by_design.items():
         # Longest chain through the design's graph (parents before children).
         finish = {}
+        depth = {}
         for node in sorted(nodes):
             parents, leased, done = nodes[node]
             finish[node] = (done - leased) + max((finish[p] for p in parents), default=0)
-        g = groups.setdefault(steps[d], {"path": 0, "work": 0, "first": None, "last": 0})
+            depth[node] = 1 + max((depth[p] for p in parents), default=-1)
+        g = groups.setdefault(steps[d], {"path": 0, "work": 0, "first": None, "last": 0,
+                                         "levels": []})
+        levels = {}
+        for node, (_, leased, done) in nodes.items():
+            levels.setdefault(depth[node], []).append(done - leased)
+        g["levels"].append([levels[k] for k in sorted(levels)])
         g["path"] = max(g["path"], max(finish.values()))
         g["work"] += sum(done - leased for _, leased, done in nodes.values())
         first = min(leased for _, leased, _ in nodes.values())
@@ -65,10 +75,21 @@ def analyse(db):
     path = sum(g["path"] for g in groups.values())
 
     def bound(n):
-        return sum(max(g["path"], g["work"] / n) for g in groups.values()) + gaps
+        # A step of one design: its levels (trim; the jobs that need only the
+        # trim; the assembly) run one after another, each in at least
+        # max(its longest job, its work / n). A step of several designs:
+        # max(longest chain, work / n).
+        total = gaps
+        for g in groups.values():
+            if len(g["levels"]) == 1:
+                total += sum(max(max(lv), sum(lv) / n) for lv in g["levels"][0])
+            else:
+                total += max(g["path"], g["work"] / n)
+        return total
 
     designs = len(by_design)
-    return {"designs": designs, "jobs": len(jobs), "work_s": work / 1e3,
+    study_s = (max(g["last"] for g in groups.values()) - created) / 1e3
+    return {"designs": designs, "study_s": study_s, "jobs": len(jobs), "work_s": work / 1e3,
             "path_s": path / 1e3, "gaps_s": gaps / 1e3,
             "bound1_s": bound(1) / 1e3, "bound2_s": bound(2) / 1e3}
 
@@ -95,22 +116,23 @@ def main():
         load = ["?"]
     print(f"# {a.study}, {a.rounds} rounds of 1 then 2 workers; {os.cpu_count()} cores, "
           f"load {' '.join(load)} at start")
-    print("workers  wall_s  designs  jobs  work_s  path_s  gaps_s  bound_s  wall/bound")
+    print("workers  process_s  study_s  designs  jobs  work_s  path_s  gaps_s  bound_s  study/bound")
     for r in range(a.rounds):
         for n in (1, 2):
             db = os.path.join(tmp, f"run-{r}-{n}.db")
             wall = run(a.bin, a.study, n, db)
             s = analyse(db)
             b = s[f"bound{n}_s"]
-            walls[n].append((wall, b))
-            print(f"{n:7d}  {wall:6.2f}  {s['designs']:7d}  {s['jobs']:4d}  {s['work_s']:6.2f}  "
-                  f"{s['path_s']:6.2f}  {s['gaps_s']:6.2f}  {b:7.2f}  {wall / b:10.3f}")
+            walls[n].append((s["study_s"], b))
+            print(f"{n:7d}  {wall:9.2f}  {s['study_s']:7.2f}  {s['designs']:7d}  {s['jobs']:4d}  "
+                  f"{s['work_s']:6.2f}  {s['path_s']:6.2f}  {s['gaps_s']:6.2f}  {b:7.2f}  "
+                  f"{s['study_s'] / b:11.3f}")
             sys.stdout.flush()
     m1 = statistics.median(w for w, _ in walls[1])
     m2 = statistics.median(w for w, _ in walls[2])
     b2 = statistics.median(b for _, b in walls[2])
     b1 = statistics.median(b for _, b in walls[1])
-    print(f"median wall: 1 worker {m1:.2f} s, 2 workers {m2:.2f} s; ratio {m1 / m2:.2f}x")
+    print(f"median study time: 1 worker {m1:.2f} s, 2 workers {m2:.2f} s; ratio {m1 / m2:.2f}x")
     print(f"median bound: 1 worker {b1:.2f} s, 2 workers {b2:.2f} s; "
           f"2-worker run at {m2 / b2:.2f}x its bound; bound ratio {m1 / b2:.2f}x")
 
