@@ -186,14 +186,10 @@ impl Scheduler {
         let mut outputs = Vec::with_capacity(job.parents.len());
         if !job.parents.is_empty() {
             let mut c = self.store.read().await?;
-            let all = jobs::of_design(&mut c, &job.study, job.design_idx).await?;
-            for &p in &job.parents {
-                let out = all
-                    .iter()
-                    .find(|j| j.node == p)
-                    .and_then(|j| j.output.as_deref())
-                    .ok_or_else(|| SchedError::Internal("parent output missing".into()))?;
-                outputs.push(serde_json::from_str(out)?);
+            for out in jobs::outputs_of(&mut c, &job.study, job.design_idx, &job.parents).await? {
+                let out =
+                    out.ok_or_else(|| SchedError::Internal("parent output missing".into()))?;
+                outputs.push(serde_json::from_str(&out)?);
             }
         }
         let cached = locked(&self.specs).get(&*job.study).cloned();

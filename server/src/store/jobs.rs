@@ -90,6 +90,34 @@ pub async fn of_design(
     .await
 }
 
+/// The stored outputs of nodes `parents` of a design, in that order (`None` for a
+/// node without one).
+pub async fn outputs_of(
+    c: &mut Conn,
+    study_id: &str,
+    design_idx: i64,
+    parents: &[i64],
+) -> Result<Vec<Option<String>>, StoreError> {
+    let nodes = serde_json::to_string(parents).unwrap_or_else(|_| "[]".into());
+    let rows = sqlx::query_as::<_, (i64, Option<String>)>(
+        "SELECT node, output FROM jobs WHERE study_id = ?1 AND design_idx = ?2 \
+         AND node IN (SELECT value FROM json_each(?3))",
+    )
+    .bind(study_id)
+    .bind(design_idx)
+    .bind(nodes)
+    .fetch_all(c)
+    .await?;
+    Ok(parents
+        .iter()
+        .map(|p| {
+            rows.iter()
+                .find(|(n, _)| n == p)
+                .and_then(|(_, o)| o.clone())
+        })
+        .collect())
+}
+
 /// How a lease ended in a stored outcome: the lease (kept, so that a repeated report
 /// is recognized), the attempts counted with it, and when.
 pub struct Outcome<'a> {

@@ -58,7 +58,13 @@ impl Store {
             .journal_mode(SqliteJournalMode::Wal)
             .synchronous(SqliteSynchronous::Normal)
             .busy_timeout(Duration::from_secs(5))
-            .foreign_keys(true);
+            .foreign_keys(true)
+            // Leases read their parents' outputs back: a page cache of 32 MiB per
+            // connection (SQLite's default is 2 MiB) and the file memory-mapped
+            // keep those reads out of pread(2) and its copies (the fleet bench's
+            // profile: a third of the coordinator's CPU in them).
+            .pragma("cache_size", "-32768")
+            .pragma("mmap_size", "268435456");
         // An in-process SQLite connection cannot go stale: no ping before each use
         // (it would be one more round trip to the connection's thread).
         let writer = SqlitePoolOptions::new()
