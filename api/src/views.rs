@@ -66,6 +66,10 @@ pub struct StudySummary {
     /// `rotor-worker --version`); absent before any lease.
     #[serde(default)]
     pub analysis: Option<String>,
+    /// `optimization`, or `sweep` for a study with a `[sweep]` table (absent from
+    /// an older coordinator).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<String>,
 }
 
 impl StudySummary {
@@ -239,4 +243,90 @@ pub enum ReportStatus {
 pub struct ReportAnswer {
     /// How the report was taken.
     pub status: ReportStatus,
+}
+
+/// A study's iteration histories for the dashboard (`GET /v1/studies/{id}/history`):
+/// the summary, what the axes are, and per design the numbers the paper's Figs. 2-8
+/// plot, read from each evaluation's diagnostics by [`crate::diagnostics`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
+pub struct HistoryView {
+    /// The study's summary.
+    pub study: StudySummary,
+    /// `optimization`, or `sweep` for a study with a `[sweep]` table.
+    pub kind: String,
+    /// The objective's quantity and unit (`ζ_P, phugoid real part (1/s)` for the
+    /// built-in analysis, else `objective`).
+    pub objective_label: String,
+    /// The design variables, in the spec's order, with their bounds.
+    pub variables: Vec<HistoryVariable>,
+    /// Every constraint's name, in the study's order (g ≤ 0 is satisfied).
+    pub constraints: Vec<String>,
+    /// A sweep's study-file parameters (dotted paths); empty otherwise.
+    pub parameters: Vec<String>,
+    /// The MIL-H-8501A limit on T_F (s).
+    pub t_f_limit_s: f64,
+    /// Every design, by index.
+    pub points: Vec<HistoryPoint>,
+}
+
+/// A design variable as the history's axes need it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
+pub struct HistoryVariable {
+    /// Its name.
+    pub name: String,
+    /// Its quantity and unit, as an axis label (`x_I/c (chords)`).
+    pub quantity: String,
+    /// Its baseline value.
+    pub baseline: f64,
+    /// Lower side bound.
+    pub lower: f64,
+    /// Upper side bound.
+    pub upper: f64,
+}
+
+/// One design in the histories: the listed view and what its diagnostics add.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
+pub struct HistoryPoint {
+    /// The design as `GET /v1/studies/{id}/designs` lists it.
+    pub design: DesignView,
+    /// The largest constraint value and its name, when evaluated.
+    #[serde(default)]
+    pub max_constraint: Option<NamedValue>,
+    /// T_F (s) by the constraint's method.
+    #[serde(default)]
+    pub t_f_s: Option<f64>,
+    /// The Floquet exponents' real parts (1/rev), labelled (`lag 1`, `flap 2`).
+    #[serde(default)]
+    pub exponents: Vec<NamedValue>,
+    /// M_yR/M_yRB and M_xR/M_xRB (the root-load ratios of Eqs. 6-7).
+    #[serde(default)]
+    pub root_load_ratios: Vec<NamedValue>,
+    /// The flight poles (1/s), each with its mode (`phugoid`, `short_period`).
+    #[serde(default)]
+    pub poles: Vec<Pole>,
+}
+
+/// A named number.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
+pub struct NamedValue {
+    /// What it is.
+    pub name: String,
+    /// Its value.
+    pub value: f64,
+}
+
+/// One eigenvalue of the longitudinal flight model (1/s).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
+pub struct Pole {
+    /// `phugoid` or `short_period`.
+    pub mode: String,
+    /// Real part (1/s).
+    pub re: f64,
+    /// Imaginary part (rad/s).
+    pub im: f64,
 }

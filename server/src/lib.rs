@@ -1,6 +1,7 @@
 //! The coordinator library: the optimizer (pure), the store (SQL), the scheduler
 //! and the HTTP routes.
 
+pub mod dashboard;
 pub mod optimize;
 pub mod routes;
 pub mod scheduler;

@@ -16,6 +16,7 @@ const EXPECTED: &[(&str, &str)] = &[
     ("get", "/v1/studies/{id}/designs/{index}"),
     ("get", "/v1/studies/{id}/export"),
     ("get", "/v1/studies/{id}/iterations"),
+    ("get", "/v1/studies/{id}/history"),
     ("post", "/v1/jobs/lease"),
     ("post", "/v1/jobs/complete"),
     ("post", "/v1/jobs/{id}/complete"),
@@ -116,6 +117,11 @@ fn every_operation_is_typed() {
                         success += 1;
                         if content.is_some_and(|c| !c.is_empty()) {
                             problems.push(format!("{at} {status}: a 204 with content"));
+                        }
+                    }
+                    304 => {
+                        if content.is_some_and(|c| !c.is_empty()) {
+                            problems.push(format!("{at} {status}: a 304 with content"));
                         }
                     }
                     200..=299 => {

@@ -3,6 +3,7 @@
 
 pub mod findings;
 pub mod golden;
+pub mod webdriver;
 
 use rotor_api::StudySpec;
 use rotor_api::client::Client;

@@ -4,7 +4,7 @@
 
 pub mod error;
 mod ops;
-mod studies;
+pub(crate) mod studies;
 pub mod views;
 mod workers;
 
@@ -222,7 +222,9 @@ pub fn api_routes(app: &Arc<App>) -> (Router<Arc<App>>, utoipa::openapi::OpenApi
         .routes(routes!(studies::list_designs))
         .routes(routes!(studies::get_design))
         .routes(routes!(studies::iterations))
-        .routes(routes!(studies::export));
+        .routes(routes!(studies::export))
+        .routes(routes!(crate::dashboard::history::history))
+        .route_layer(middleware::from_fn(crate::dashboard::etag::etag));
     if !app.open_reads {
         reads = reads.route_layer(auth(Role::Reader));
     }
@@ -240,6 +242,7 @@ pub fn api_routes(app: &Arc<App>) -> (Router<Arc<App>>, utoipa::openapi::OpenApi
 /// The whole application: routes, `/openapi.json`, fallbacks, limits and tracing.
 pub fn router(app: Arc<App>, max_body_bytes: usize) -> Router {
     let (routes, openapi) = api_routes(&app);
+    let dashboard = crate::dashboard::router(app.clone());
     let openapi = Arc::new(openapi);
     routes
         .route(
@@ -261,4 +264,5 @@ pub fn router(app: Arc<App>, max_body_bytes: usize) -> Router {
             ),
         )
         .with_state(app)
+        .merge(dashboard)
 }

@@ -16,7 +16,8 @@ use super::views::{design_view, proposed_view, study_summary, variable_names};
 use crate::store::{Conn, designs, jobs, steps, studies};
 use crate::study_problem;
 
-async fn summary(
+/// A study's summary: counts, live leases overlaid, best feasible design, pin.
+pub(crate) async fn summary(
     app: &App,
     c: &mut Conn,
     st: &studies::StudyRow,
@@ -44,10 +45,12 @@ async fn summary(
     };
     let mut summary = study_summary(st, &dc, &jc, best);
     summary.analysis = app.sched.analysis_of(&st.id);
+    summary.kind = Some(crate::dashboard::history::kind(spec).into());
     Ok(summary)
 }
 
-async fn study(
+/// The stored study and its spec, or 404.
+pub(crate) async fn study(
     app: &App,
     c: &mut Conn,
     id: &str,

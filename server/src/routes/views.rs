@@ -86,6 +86,7 @@ pub fn study_summary(
         created_ms: st.created_ms,
         updated_ms: st.updated_ms,
         analysis: None,
+        kind: None,
     }
 }
 

@@ -247,6 +247,11 @@ fn drive(
                 .id
         }
     };
+    // The dashboard of the embedded coordinator, for as long as this runs. Its
+    // reads need this run's token, which the page asks for (never in the URL).
+    eprintln!(
+        "dashboard: {url}/studies/{id} (served while this runs)\n  the page asks once for this run's read token: {token}"
+    );
     let footer = format!(
         "database: {} (read it back: rotor show {})",
         db.display(),
