@@ -242,7 +242,12 @@
 
   /** Parallel coordinates: one axis per `axes` [{name, get}], one line per row. */
   function parallel(o) {
-    const W = Math.max(520, o.axes.length * 110), H = 300, T = 28, B = 30, L = 40, R = 40;
+    // Axes on which every row has the same value say nothing: left out.
+    o.axes = o.axes.filter((a) => {
+      const [lo, hi] = extent(o.rows.map(a.get));
+      return hi > lo;
+    });
+    const W = Math.max(520, o.axes.length * 90), H = 310, T = 40, B = 30, L = 40, R = 40;
     const g = sv('svg', { class: 'chart', viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': o.title });
     const step = (W - L - R) / Math.max(1, o.axes.length - 1);
     const scales = o.axes.map((a) => {
@@ -253,7 +258,8 @@
       const t = niceTicks(...extent(o.rows.map(a.get)), 4);
       const x = L + i * step;
       g.append(sv('line', { x1: x, x2: x, y1: T, y2: H - B, stroke: '#888' }));
-      g.append(sv('text', { x, y: T - 10, 'text-anchor': 'middle' }, a.name));
+      // The last part of a dotted path, staggered so that neighbours do not overlap.
+      g.append(sv('text', { x, y: i % 2 ? T - 8 : T - 22, 'text-anchor': 'middle' }, a.name.split('.').pop(), sv('title', {}, a.name)));
       for (const v of t.ticks) g.append(sv('text', { x: x + 3, y: scales[i](v) + 4, 'font-size': 9, fill: '#5b6470' }, fmt(v, 3)));
     });
     for (const r of o.rows) {

@@ -157,6 +157,19 @@ fn pages_assets_etags_and_404() {
     assert_eq!(s, 200);
     let tag = header(&h, "etag").to_string();
     assert_eq!(get(&list, Some(TOKEN), Some(&tag)).0, 304);
+    // Another method on a page: the JSON 405 of every route.
+    let agent: ureq::Agent = ureq::Agent::config_builder()
+        .http_status_as_error(false)
+        .build()
+        .into();
+    let mut r = agent.post(format!("{url}/")).send("").unwrap();
+    assert_eq!(r.status().as_u16(), 405);
+    assert!(
+        r.body_mut()
+            .read_to_string()
+            .unwrap()
+            .contains("method_not_allowed")
+    );
     // Unknown API routes stay JSON errors.
     let (s, h, _) = get(&format!("{url}/v1/nothing"), Some(TOKEN), None);
     assert_eq!(s, 404);

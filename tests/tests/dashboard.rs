@@ -5,7 +5,8 @@
 //! no page reload (a marker set on `window` survives); the designs table ends
 //! with all 23 designs; a design page shows the phugoid root the API reports;
 //! unknown studies and designs get the 404 page; a lost coordinator gets the
-//! banner. Screenshots go to `docs/screenshots/`.
+//! banner. Screenshots go beside the test binaries, or to `docs/screenshots/`
+//! with `UPDATE_SCREENSHOTS=1`.
 //!
 //! Skipped with a message when Chromium or chromedriver is missing, unless
 //! `ROTOR_REQUIRE_BROWSER=1`.
@@ -20,8 +21,15 @@ use std::time::Duration;
 const TOKEN: &str = "dashboard-token-0123456789";
 const LONG: Duration = Duration::from_secs(180);
 
+/// Where the screenshots go: `docs/screenshots/` with `UPDATE_SCREENSHOTS=1`
+/// (to commit them, as the README shows them), else beside the test binaries,
+/// so that a plain test run leaves the work tree as it was.
 fn screenshots() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/screenshots"))
+    if std::env::var("UPDATE_SCREENSHOTS").is_ok_and(|v| v == "1") {
+        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/screenshots"))
+    } else {
+        rotor_e2e::target_dir().join("screenshots")
+    }
 }
 
 #[test]
@@ -150,6 +158,12 @@ fn dashboard_follows_case1_in_a_browser() {
     assert_eq!(sorted.as_array().unwrap().len(), 23);
     browser.exec("window.scrollTo(0, 0)", json!([]));
     browser.screenshot(&screenshots().join("study.png"));
+    browser.exec(
+        "document.getElementById('fig-poles').scrollIntoView({block: 'center'})",
+        json!([]),
+    );
+    browser.screenshot(&screenshots().join("study-poles.png"));
+    eprintln!("screenshots in {}", screenshots().display());
 
     // A design page: the phugoid root as the API has it.
     let design: serde_json::Value = client

@@ -14,6 +14,7 @@ use std::sync::Arc;
 
 use super::etag::{conditional, tag_of};
 use crate::routes::App;
+use crate::routes::error::ApiError;
 use crate::store::studies;
 
 /// The page shell.
@@ -103,6 +104,15 @@ async fn design(
     study_page(&app, &id).await
 }
 
+/// Another method on a page: the coordinator's JSON 405, as on every route.
+async fn method_not_allowed() -> ApiError {
+    ApiError::new(
+        StatusCode::METHOD_NOT_ALLOWED,
+        "method_not_allowed",
+        "the dashboard's pages take GET only",
+    )
+}
+
 /// The dashboard's routes with their state: pages and assets, each GET only,
 /// none behind a token.
 pub fn router(app: Arc<App>) -> Router {
@@ -118,6 +128,7 @@ pub fn router(app: Arc<App>) -> Router {
             "/assets/app.css",
             get(|h: HeaderMap| async move { asset(&h, APP_CSS, "text/css; charset=utf-8") }),
         )
+        .method_not_allowed_fallback(method_not_allowed)
         .layer(
             tower_http::trace::TraceLayer::new_for_http().make_span_with(
                 |req: &axum::http::Request<axum::body::Body>| {
