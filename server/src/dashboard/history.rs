@@ -111,9 +111,9 @@ pub fn kind(spec: &rotor_api::StudySpec) -> &'static str {
         ("If-None-Match" = Option<String>, Header, description = "the ETag of an earlier answer: 304 when nothing changed")),
     responses((status = 200, description = "the study's histories (with an ETag header)", body = HistoryView),
         (status = 304, description = "unchanged since the ETag in If-None-Match"),
-        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody),
-        (status = 404, description = "no such study", body = ErrorBody),
-        (status = 500, description = "internal error", body = ErrorBody)))]
+        (status = 401, description = "missing or wrong bearer token (when reads need it)", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 404, description = "no such study", body = ErrorBody, content_type = "application/problem+json"),
+        (status = 500, description = "internal error", body = ErrorBody, content_type = "application/problem+json")))]
 pub async fn history(
     State(app): State<Arc<App>>,
     Path(id): Path<String>,
