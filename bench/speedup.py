@@ -6,7 +6,7 @@ jobs and designs the run stored (SQLite, read with Python's sqlite3):
 
   work W      the sum of every done job's time (finished_ms - leased_ms);
   path P      the critical path of the job graph: for each optimizer step, the
-              longest trim -> perturbation -> assembly chain of the designs it
+              longest trim -> (stability | perturbation) -> assembly chain of the designs it
               proposed, summed over the steps (designs of one step are
               independent; each step waits for the previous one's evaluation);
   gaps G      the coordinator's time between a step's last job and the next

@@ -58,8 +58,11 @@ id_type!(
 #[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum JobKind {
-    /// Trim, periodic response, Floquet stability and root loads of one design.
+    /// Trim, periodic response, mode frequencies and root loads of one design (and
+    /// the baseline design's root loads).
     Trim,
+    /// Floquet stability (Eq. 5) about the trim of one design.
+    Stability,
     /// One finite-difference perturbation (u, w, q, θ1s or θ0, ±) about the trim.
     Perturb,
     /// Derivatives, four-state model, eigenvalues, T_F: objective and constraints.
@@ -70,6 +73,7 @@ pub enum JobKind {
 
 crate::states::names!(JobKind, "job kind", {
     Trim => "trim",
+    Stability => "stability",
     Perturb => "perturb",
     Assemble => "assemble",
     External => "external",

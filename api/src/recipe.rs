@@ -2,10 +2,18 @@
 //! what order, and what each job's input is. The coordinator builds the graph from
 //! this without linking any physics; the worker's recipe interprets each stage.
 //!
-//! Built-in analysis: `trim` → ten `perturb` (central differences in u, w, q, θ1s,
-//! θ0; the ten are independent and run in parallel) → `assemble`, whose output is
-//! the design's [`Evaluation`](crate::Evaluation). External analysis: one
-//! `external` job whose output is the `Evaluation`.
+//! Built-in analysis: `trim` → [`stability`, ten `perturb`] → `assemble`. The
+//! stability job (Floquet, Eq. 5) and the ten perturbations (central differences
+//! in u, w, q, θ1s, θ0) need only the trim's output, are independent of each
+//! other and run in parallel; `assemble`'s output is the design's
+//! [`Evaluation`](crate::Evaluation). External analysis: one `external` job whose
+//! output is the `Evaluation`.
+//!
+//! Node order of the built-in graph (13 nodes): 0 `trim`; 1 `stability`; 2..=11
+//! `perturb` 0..=9; 12 `assemble`, whose parents are, in this order, the trim
+//! (node 0), the stability (node 1) and the ten perturbations in index order
+//! (nodes 2..=11). The stability job comes first among the trim's children, so it
+//! gets the lower job id and, as the longest of them, is leased first.
 
 use crate::design::Design;
 use crate::jobs::JobKind;
@@ -21,8 +29,11 @@ pub const PERTURBATIONS: u32 = 10;
 #[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
 #[serde(tag = "stage", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Stage {
-    /// Trim, periodic response, Floquet stability and root loads.
+    /// Trim, periodic response, mode frequencies and root loads (the design's and
+    /// the baseline design's).
     Trim,
+    /// Floquet stability about the trim (Eq. 5): the characteristic exponents.
+    Stability,
     /// Perturbation `index` in 0..PERTURBATIONS: variable `index / 2` of (u, w, q,
     /// θ1s, θ0), sign + for even `index`, − for odd.
     Perturb { index: u32 },
@@ -37,6 +48,7 @@ impl Stage {
     pub fn kind(self) -> JobKind {
         match self {
             Stage::Trim => JobKind::Trim,
+            Stage::Stability => JobKind::Stability,
             Stage::Perturb { .. } => JobKind::Perturb,
             Stage::Assemble => JobKind::Assemble,
             Stage::External => JobKind::External,
@@ -64,18 +76,25 @@ pub fn job_graph(spec: &StudySpec) -> Vec<StageNode> {
             parents: vec![],
         }],
         _ => {
-            let mut g = vec![StageNode {
-                stage: Stage::Trim,
-                parents: vec![],
-            }];
+            let mut g = vec![
+                StageNode {
+                    stage: Stage::Trim,
+                    parents: vec![],
+                },
+                StageNode {
+                    stage: Stage::Stability,
+                    parents: vec![0],
+                },
+            ];
             for index in 0..PERTURBATIONS {
                 g.push(StageNode {
                     stage: Stage::Perturb { index },
                     parents: vec![0],
                 });
             }
-            let mut parents = vec![0];
-            parents.extend(1..=PERTURBATIONS as usize);
+            // Trim, stability, then the perturbations in index order.
+            let mut parents = vec![0, 1];
+            parents.extend(2..2 + PERTURBATIONS as usize);
             g.push(StageNode {
                 stage: Stage::Assemble,
                 parents,
@@ -106,7 +125,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn builtin_graph_is_trim_then_ten_perturbations_then_assemble() {
+    fn builtin_graph_is_trim_then_stability_and_ten_perturbations_then_assemble() {
         let text = std::fs::read_to_string(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/../studies/case1-soft-inplane.toml"
@@ -114,14 +133,19 @@ mod tests {
         .unwrap();
         let spec = StudySpec::from_toml_str(&text).unwrap();
         let g = job_graph(&spec);
-        assert_eq!(g.len(), 12);
+        assert_eq!(g.len(), 13);
         assert_eq!(g[0].stage, Stage::Trim);
-        for (i, node) in g[1..=10].iter().enumerate() {
+        assert!(g[0].parents.is_empty());
+        assert_eq!(g[1].stage, Stage::Stability);
+        assert_eq!(g[1].parents, vec![0]);
+        for (i, node) in g[2..=11].iter().enumerate() {
             assert_eq!(node.stage, Stage::Perturb { index: i as u32 });
             assert_eq!(node.parents, vec![0]);
         }
-        assert_eq!(g[11].stage, Stage::Assemble);
-        assert_eq!(g[11].parents, (0..=10).collect::<Vec<_>>());
+        assert_eq!(g[12].stage, Stage::Assemble);
+        assert_eq!(g[12].parents, (0..=11).collect::<Vec<_>>());
+        assert_eq!(g[12].stage.kind(), JobKind::Assemble);
+        assert_eq!(g[1].stage.kind(), JobKind::Stability);
         // Parents always come before their children.
         for (i, node) in g.iter().enumerate() {
             assert!(node.parents.iter().all(|&p| p < i));
@@ -134,5 +158,8 @@ mod tests {
         assert_eq!(s, r#"{"stage":"perturb","index":3}"#);
         let back: Stage = serde_json::from_str(&s).unwrap();
         assert_eq!(back, Stage::Perturb { index: 3 });
+        let s = serde_json::to_string(&Stage::Stability).unwrap();
+        assert_eq!(s, r#"{"stage":"stability"}"#);
+        assert_eq!(serde_json::from_str::<Stage>(&s).unwrap(), Stage::Stability);
     }
 }

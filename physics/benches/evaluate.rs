@@ -9,7 +9,9 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rotor_api::StudySpec;
-use rotor_physics::recipe::{DesignContext, assemble_stage, evaluate, perturb_stage, trim_stage};
+use rotor_physics::recipe::{
+    DesignContext, assemble_stage, evaluate, perturb_stage, stability_stage, trim_stage,
+};
 
 fn study() -> StudySpec {
     let path = concat!(
@@ -33,25 +35,30 @@ fn bench(c: &mut Criterion) {
         b.iter(|| DesignContext::new(black_box(&spec), &baseline).expect("set-up"))
     });
     let ctx = DesignContext::new(&spec, &baseline).unwrap();
-    c.bench_function("stage: trim (trim, stability, root loads)", |b| {
+    c.bench_function("stage: trim (trim, root loads)", |b| {
         b.iter(|| trim_stage(black_box(&ctx)).expect("trim"))
+    });
+    let trim = trim_stage(&ctx).unwrap();
+    c.bench_function("stage: stability (Floquet)", |b| {
+        b.iter(|| stability_stage(black_box(&ctx), &trim).expect("stability"))
     });
     let mut coarse = spec.clone();
     coarse.numerics.floquet_steps_per_rev = 24;
     let coarse_ctx = DesignContext::new(&coarse, &baseline).unwrap();
+    let coarse_trim = trim_stage(&coarse_ctx).unwrap();
     c.bench_function(
-        "stage: trim, 24 Magnus steps/rev (stability default)",
-        |b| b.iter(|| trim_stage(black_box(&coarse_ctx)).expect("trim")),
+        "stage: stability, 24 Magnus steps/rev (stability default)",
+        |b| b.iter(|| stability_stage(black_box(&coarse_ctx), &coarse_trim).expect("stability")),
     );
-    let trim = trim_stage(&ctx).unwrap();
     c.bench_function("stage: one perturbation", |b| {
         b.iter(|| perturb_stage(black_box(&ctx), &trim, 4).expect("perturb"))
     });
     let runs: Vec<_> = (0..10)
         .map(|i| perturb_stage(&ctx, &trim, i).unwrap())
         .collect();
+    let stability = stability_stage(&ctx, &trim).unwrap();
     c.bench_function("stage: assemble", |b| {
-        b.iter(|| assemble_stage(black_box(&spec), &trim, &runs).expect("assemble"))
+        b.iter(|| assemble_stage(black_box(&spec), &trim, &stability, &runs).expect("assemble"))
     });
 }
 

@@ -12,7 +12,7 @@ use rotor_api::{
 };
 use rotor_physics::recipe::{
     DesignContext, Diagnostics, PerturbStageOutput, RecipeError, TrimStageOutput, evaluate,
-    needs_restoration, perturb_stage, run_stage, trim_stage,
+    needs_restoration, perturb_stage, run_stage, stability_stage, trim_stage,
 };
 
 fn design(variables: &[(&str, f64)]) -> Design {
@@ -125,7 +125,9 @@ fn every_stage_output_round_trips_through_json_text() {
     for r in &runs {
         round_trip(r);
     }
-    let e = rotor_physics::recipe::assemble_stage(&spec, &trim, &runs).unwrap();
+    let stability = stability_stage(&ctx, &trim).unwrap();
+    round_trip(&stability);
+    let e = rotor_physics::recipe::assemble_stage(&spec, &trim, &stability, &runs).unwrap();
     round_trip(&e);
     round_trip(&Diagnostics::of(&e).unwrap());
     // The job input of each stage, too.
@@ -133,9 +135,13 @@ fn every_stage_output_round_trips_through_json_text() {
         study: spec.clone(),
         design: design(&[]),
         stage: Stage::Assemble,
-        parents: std::iter::once(serde_json::to_value(&trim).unwrap())
-            .chain(runs.iter().map(|r| serde_json::to_value(r).unwrap()))
-            .collect(),
+        parents: [
+            serde_json::to_value(&trim).unwrap(),
+            serde_json::to_value(&stability).unwrap(),
+        ]
+        .into_iter()
+        .chain(runs.iter().map(|r| serde_json::to_value(r).unwrap()))
+        .collect(),
     });
 }
 
@@ -243,6 +249,26 @@ fn bad_inputs_are_errors_with_reasons() {
     assert!(e.to_string().contains("index 10"), "{e}");
     let other = DesignContext::new(&spec, &BTreeMap::from([("gj".to_string(), 0.8)])).unwrap();
     let e = perturb_stage(&other, &trim, 0).unwrap_err();
+    assert!(e.to_string().contains("another design"), "{e}");
+    let e = stability_stage(&other, &trim).unwrap_err();
+    assert!(e.to_string().contains("another design"), "{e}");
+    let e = run_stage(&input(&spec, Stage::Stability, vec![])).unwrap_err();
+    assert!(matches!(e, RecipeError::BadInput { .. }), "{e}");
+    let e = run_stage(&input(
+        &spec,
+        Stage::Stability,
+        vec![serde_json::json!({"not": "a trim"})],
+    ))
+    .unwrap_err();
+    assert!(matches!(e, RecipeError::Json { .. }), "{e}");
+    // The assembly refuses a stability output of another design.
+    let other_trim = trim_stage(&other).unwrap();
+    let other_stability = stability_stage(&other, &other_trim).unwrap();
+    let runs: Vec<_> = (0..10)
+        .map(|i| perturb_stage(&ctx, &trim, i).unwrap())
+        .collect();
+    let e =
+        rotor_physics::recipe::assemble_stage(&spec, &trim, &other_stability, &runs).unwrap_err();
     assert!(e.to_string().contains("another design"), "{e}");
     let e = evaluate(&spec, &BTreeMap::from([("gjj".to_string(), 1.0)])).unwrap_err();
     assert!(matches!(e, RecipeError::Setup(_)), "{e}");

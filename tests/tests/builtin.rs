@@ -1,5 +1,5 @@
-//! A built-in-analysis study flows through the job graph (trim → 10 perturb →
-//! assemble). Until the physics lands, `trim` fails with "not available": that
+//! A built-in-analysis study flows through the job graph (trim → [stability,
+//! 10 perturb] → assemble). Until the physics lands, `trim` fails with "not available": that
 //! failure must be clean (non-retryable, one attempt) and visible in the study.
 
 use rotor_api::client::Client;
@@ -22,15 +22,22 @@ fn a_builtin_study_flows_through_the_job_graph() {
         .get_json(&format!("/v1/studies/{id}/designs/0"))
         .unwrap();
     let jobs = d0["jobs"].as_array().unwrap();
-    assert_eq!(jobs.len(), 12, "trim, ten perturbations, assemble");
+    assert_eq!(
+        jobs.len(),
+        13,
+        "trim, stability, ten perturbations, assemble"
+    );
     assert_eq!(jobs[0]["kind"], "trim");
     assert_eq!(jobs[0]["state"], "ready");
+    assert_eq!(jobs[1]["kind"], "stability");
+    assert_eq!(jobs[1]["state"], "waiting");
     assert!(
-        jobs[1..11]
+        jobs[2..12]
             .iter()
             .all(|j| j["kind"] == "perturb" && j["state"] == "waiting")
     );
-    assert_eq!(jobs[11]["kind"], "assemble");
+    assert_eq!(jobs[12]["kind"], "assemble");
+    assert_eq!(jobs[12]["state"], "waiting");
 
     let cfg = dir.path().join("none.toml");
     std::fs::write(&cfg, "").unwrap();
@@ -62,7 +69,7 @@ fn a_builtin_study_flows_through_the_job_graph() {
             designs.len()
         );
     } else {
-        // The physics has landed: the design was evaluated through all twelve jobs.
+        // The physics has landed: the design was evaluated through all thirteen jobs.
         assert_eq!(d0["state"], "evaluated");
         assert!(
             d0["jobs"]

@@ -1,6 +1,6 @@
 //! The worker's cache of set-ups and baseline loads (`service::StageCache`) gives
 //! the same job outputs, bit for bit, as building them for every job
-//! (`recipe::run_stage`): the twelve jobs of a case-1 design other than the
+//! (`recipe::run_stage`): the thirteen jobs of a case-1 design other than the
 //! baseline (so its trim also needs the baseline's root loads), run fresh, then
 //! twice through one cache (misses, then hits), every output's JSON text equal.
 
@@ -17,8 +17,9 @@ fn case1() -> StudySpec {
     StudySpec::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
-/// The twelve outputs of one design, each job's input built from its parents'
-/// outputs as the coordinator does.
+/// The thirteen outputs of one design in graph order (trim, stability, ten
+/// perturbations, assembly), each job's input built from its parents' outputs as
+/// the coordinator does.
 fn design_jobs(
     study: &StudySpec,
     design: &Design,
@@ -31,7 +32,8 @@ fn design_jobs(
         parents,
     };
     let trim = run(&input(Stage::Trim, vec![]));
-    let mut parents = vec![trim.clone()];
+    let stability = run(&input(Stage::Stability, vec![trim.clone()]));
+    let mut parents = vec![trim.clone(), stability];
     for index in 0..PERTURBATIONS {
         parents.push(run(&input(Stage::Perturb { index }, vec![trim.clone()])));
     }
@@ -57,12 +59,12 @@ fn cached_jobs_equal_fresh_jobs_bit_for_bit() {
     assert_eq!(
         cache.stats(),
         CacheStats {
-            context_hits: 10,
+            context_hits: 11,
             context_misses: 1,
             baseline_hits: 0,
             baseline_misses: 1,
         },
-        "one set-up for the design's eleven physics jobs, one baseline trim"
+        "one set-up for the design's twelve physics jobs, one baseline trim"
     );
     let second = design_jobs(&study, &design, cached);
     assert_eq!(cache.stats().context_misses, 1, "second pass: hits only");
@@ -77,5 +79,7 @@ fn cached_jobs_equal_fresh_jobs_bit_for_bit() {
             "job {k}: second cached pass differs from the fresh run"
         );
     }
-    assert!(fresh[11].contains("\"objective\""), "assemble output");
+    assert_eq!(fresh.len(), 13);
+    assert!(fresh[1].contains("\"exponents\""), "stability output");
+    assert!(fresh[12].contains("\"objective\""), "assemble output");
 }

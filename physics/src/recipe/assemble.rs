@@ -1,4 +1,4 @@
-//! Stage 3, `assemble`: derivatives by central differences of the ten runs, the
+//! Stage 3, `assemble`: the stability job's characteristic exponents, derivatives by central differences of the ten runs, the
 //! four-state model, eigen pairs, T_F both ways (flight module), then the
 //! objective, the behaviour constraints and the diagnostics.
 //!
@@ -19,7 +19,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::{BaselineLoads, ModeFrequency};
-use super::{PerturbStageOutput, RecipeError, TrimStageOutput};
+use super::{PerturbStageOutput, RecipeError, StabilityStageOutput, TrimStageOutput};
 use crate::flight::{
     FlightEvaluation, FlightTrim, ForceMomentSet, Perturbation, PerturbedVariable, TfMethod,
     TrimCondition, assemble_from_runs,
@@ -174,14 +174,20 @@ fn ratio(design: f64, baseline: f64, name: &str) -> Result<f64, RecipeError> {
     Ok(design / baseline)
 }
 
-/// Assembles the evaluation from the trim output and the ten perturbation outputs
-/// (in job order).
+/// Assembles the evaluation from the trim output, the stability output and the
+/// ten perturbation outputs (in job order), all of the same design.
 pub fn assemble_stage(
     spec: &StudySpec,
     trim: &TrimStageOutput,
+    stability: &StabilityStageOutput,
     runs: &[PerturbStageOutput],
 ) -> Result<Evaluation, RecipeError> {
     check_runs(runs)?;
+    if stability.values != trim.values {
+        return Err(bad(
+            "the stability output is of another design than the trim's".into(),
+        ));
+    }
     let scales = reference_scales(spec);
     let settings = flight_settings(spec);
     let flight_trim = FlightTrim {
@@ -215,7 +221,7 @@ pub fn assemble_stage(
         Some(t) if t <= settings.inflexion_horizon_s
     );
 
-    let zeta = trim.stability.constraints();
+    let zeta = stability.stability.constraints();
     let mut constraints = Vec::new();
     for name in spec.behaviour_constraint_names() {
         let value = match name.as_str() {
@@ -257,7 +263,7 @@ pub fn assemble_stage(
             state: s.clone(),
         },
         modes: trim.modes.clone(),
-        stability: trim.stability.clone(),
+        stability: stability.stability.clone(),
         t_f_s: flight.t_f_s,
         t_f_minus_limit_s: flight.cyclic_response_constraint_s,
         needs_restoration,

@@ -3,19 +3,20 @@
 //! counted as a failed attempt of its job, before anything downstream reads it.
 //!
 //! The shape is the stage's own output type ([`TrimStageOutput`],
-//! [`PerturbStageOutput`]), the one the next stage decodes, so the check and the
+//! [`StabilityStageOutput`], [`PerturbStageOutput`]), the one the next stage decodes, so the check and the
 //! consumer can never disagree. An evaluation (the `assemble` and `external`
 //! stages' output) is checked by the coordinator against the study itself (its
 //! constraint names), not here.
 
 use rotor_api::Stage;
 
-use super::{PerturbStageOutput, TrimStageOutput};
+use super::{PerturbStageOutput, StabilityStageOutput, TrimStageOutput};
 
 /// Whether `output` is what stage `stage` produces: `Err` says what is wrong.
 pub fn check_stage_output(stage: Stage, output: &serde_json::Value) -> Result<(), String> {
     match stage {
         Stage::Trim => decode::<TrimStageOutput>(output).map(|_| ()),
+        Stage::Stability => decode::<StabilityStageOutput>(output).map(|_| ()),
         Stage::Perturb { index } => {
             let p: PerturbStageOutput = decode(output)?;
             if p.index != index {
@@ -38,7 +39,7 @@ fn decode<T: serde::de::DeserializeOwned>(v: &serde_json::Value) -> Result<T, St
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::recipe::{DesignContext, perturb_stage, trim_stage};
+    use crate::recipe::{DesignContext, perturb_stage, stability_stage, trim_stage};
     use std::collections::BTreeMap;
 
     #[test]
@@ -61,14 +62,28 @@ mod tests {
         );
         let e = check_stage_output(Stage::Perturb { index: 4 }, &p_json).unwrap_err();
         assert!(e.contains("perturbation 3"), "{e}");
-        // A perturbation's output is not a trim's, and vice versa.
+        let s = stability_stage(&ctx, &trim).unwrap();
+        let s_json = serde_json::to_value(&s).unwrap();
+        assert_eq!(check_stage_output(Stage::Stability, &s_json), Ok(()));
+        // No stage's output is another's.
         assert!(check_stage_output(Stage::Trim, &p_json).is_err());
         assert!(check_stage_output(Stage::Perturb { index: 3 }, &trim_json).is_err());
+        assert!(check_stage_output(Stage::Stability, &trim_json).is_err());
+        assert!(check_stage_output(Stage::Stability, &p_json).is_err());
+        assert!(check_stage_output(Stage::Trim, &s_json).is_err());
+        assert!(check_stage_output(Stage::Perturb { index: 3 }, &s_json).is_err());
         // A field dropped, retyped or nulled (how JSON carries a NaN).
         let mut dropped = trim_json.clone();
-        dropped.as_object_mut().unwrap().remove("stability");
+        dropped.as_object_mut().unwrap().remove("root_loads");
         let e = check_stage_output(Stage::Trim, &dropped).unwrap_err();
+        assert!(e.contains("root_loads"), "{e}");
+        let mut dropped = s_json.clone();
+        dropped.as_object_mut().unwrap().remove("stability");
+        let e = check_stage_output(Stage::Stability, &dropped).unwrap_err();
         assert!(e.contains("stability"), "{e}");
+        let mut retyped = s_json.clone();
+        retyped["stability"] = serde_json::json!("stable");
+        assert!(check_stage_output(Stage::Stability, &retyped).is_err());
         let mut nulled = p_json.clone();
         nulled["residual_norm"] = serde_json::Value::Null;
         assert!(check_stage_output(Stage::Perturb { index: 3 }, &nulled).is_err());
@@ -78,6 +93,10 @@ mod tests {
             serde_json::json!("x"),
         ] {
             assert!(check_stage_output(Stage::Trim, &junk).is_err(), "{junk}");
+            assert!(
+                check_stage_output(Stage::Stability, &junk).is_err(),
+                "{junk}"
+            );
         }
     }
 }

@@ -1,23 +1,27 @@
 //! The recipe: how a worker runs each stage of a design's job graph
-//! (`rotor_api::recipe`): `trim` → ten `perturb` → `assemble`.
+//! (`rotor_api::recipe`): `trim` → [`stability`, ten `perturb`] → `assemble`.
 //!
 //! Each stage is a pure function from a serializable input to a serializable
 //! output, so the coordinator can run them as separate jobs on any worker:
-//! - [`trim_stage`]: coupled trim, Floquet stability (Eq. 5) and peak-to-peak root
-//!   loads of the design, and the peak-to-peak root loads of the study's baseline
-//!   design (Eqs. 6-7 need them): when the design is not the baseline, the stage
-//!   trims the baseline too, so that every output depends on its input only
-//!   (a worker may keep it between jobs, [`SharedInputs`]) → [`TrimStageOutput`];
+//! - [`trim_stage`]: coupled trim, mode frequencies and peak-to-peak root loads of
+//!   the design, and the peak-to-peak root loads of the study's baseline design
+//!   (Eqs. 6-7 need them): when the design is not the baseline, the stage trims
+//!   the baseline too, so that every output depends on its input only (a worker
+//!   may keep it between jobs, [`SharedInputs`]) → [`TrimStageOutput`];
+//! - [`stability_stage`]: Floquet stability (Eq. 5) about the trim →
+//!   [`StabilityStageOutput`]; it needs the trim's output only, so it runs in
+//!   parallel with the perturbations;
 //! - [`perturb_stage`]: one of the ten ± perturbations of u, w, q, θ1s, θ0 about the
 //!   trim, the rotor's response and inflow re-solved, aircraft loads about the CG →
 //!   [`PerturbStageOutput`];
-//! - [`assemble_stage`]: central-difference derivatives, four-state model, eigen
-//!   pairs, T_F both ways, objective ζ_P and the behaviour constraints →
-//!   `rotor_api::Evaluation` with [`Diagnostics`].
+//! - [`assemble_stage`]: from the trim's, the stability's and the ten
+//!   perturbations' outputs (in that order): central-difference derivatives,
+//!   four-state model, eigen pairs, T_F both ways, objective ζ_P and the behaviour
+//!   constraints → `rotor_api::Evaluation` with [`Diagnostics`].
 //!
 //! [`run_stage`] decodes a `JobInput` and calls the stage ([`run_stage_with`]: with
 //! the set-up and baseline loads from a [`SharedInputs`], e.g. a cache); [`evaluate`] runs the
-//! three stages in one process, handing each output on as `serde_json::Value`
+//! four stages in one process, handing each output on as `serde_json::Value`
 //! exactly as the coordinator does, so both give the same `Evaluation` bit for bit.
 //! The constraint definitions, the case-1 baseline numbers, the convergence and
 //! cost figures are in `README.md` next to this file.
@@ -27,6 +31,7 @@ mod check;
 mod context;
 mod perturb_stage;
 mod shared;
+mod stability_stage;
 mod trim_stage;
 
 pub use assemble::{
@@ -39,6 +44,7 @@ pub use perturb_stage::{
     PerturbStageOutput, paper_loads, perturb_stage, perturbation_of, rotor_perturbation,
 };
 pub use shared::{Fresh, SharedInputs};
+pub use stability_stage::{StabilityStageOutput, stability_stage};
 pub use trim_stage::{
     BaselineLoads, ModeFrequency, TrimStageOutput, baseline_loads, trim_stage, trim_stage_with,
 };
@@ -93,7 +99,8 @@ pub enum RecipeError {
 }
 
 /// Runs one built-in stage and returns its output as JSON: [`TrimStageOutput`],
-/// [`PerturbStageOutput`], or for `assemble` a `rotor_api::Evaluation`.
+/// [`StabilityStageOutput`], [`PerturbStageOutput`], or for `assemble` a
+/// `rotor_api::Evaluation`.
 ///
 /// A sweep design's study-file parameters are applied to the study first
 /// (`StudySpec::with_parameters`), so every stage — the baseline root loads of the
@@ -131,6 +138,17 @@ pub fn run_stage_with(
             let out = trim_stage_with(&ctx, |spec| shared.baseline_loads(spec))?;
             to_json("trim stage output", &out)
         }
+        Stage::Stability => {
+            let [parent] = input.parents.as_slice() else {
+                return Err(bad(format!(
+                    "{} parent outputs; the stability analysis needs the trim's only",
+                    input.parents.len()
+                )));
+            };
+            let trim: TrimStageOutput = from_json("trim stage output", parent)?;
+            let ctx = shared.context(&study, &input.design.variables)?;
+            to_json("stability stage output", &stability_stage(&ctx, &trim)?)
+        }
         Stage::Perturb { index } => {
             let [parent] = input.parents.as_slice() else {
                 return Err(bad(format!(
@@ -144,18 +162,24 @@ pub fn run_stage_with(
         }
         Stage::Assemble => {
             let n = PERTURBATIONS as usize;
-            if input.parents.len() != n + 1 {
+            if input.parents.len() != n + 2 {
                 return Err(bad(format!(
-                    "{} parent outputs; the assembly needs the trim's and {n} perturbations'",
+                    "{} parent outputs; the assembly needs the trim's, the stability's \
+                     and {n} perturbations'",
                     input.parents.len()
                 )));
             }
             let trim: TrimStageOutput = from_json("trim stage output", &input.parents[0])?;
-            let runs = input.parents[1..]
+            let stability: StabilityStageOutput =
+                from_json("stability stage output", &input.parents[1])?;
+            let runs = input.parents[2..]
                 .iter()
                 .map(|p| from_json("perturb stage output", p))
                 .collect::<Result<Vec<PerturbStageOutput>, _>>()?;
-            to_json("evaluation", &assemble_stage(&study, &trim, &runs)?)
+            to_json(
+                "evaluation",
+                &assemble_stage(&study, &trim, &stability, &runs)?,
+            )
         }
     }
 }
@@ -170,13 +194,18 @@ pub fn evaluate(
     let ctx = DesignContext::new(spec, variables)?;
     let trim_json = to_json("trim stage output", &trim_stage(&ctx)?)?;
     let trim: TrimStageOutput = from_json("trim stage output", &trim_json)?;
+    let stability_json = to_json("stability stage output", &stability_stage(&ctx, &trim)?)?;
+    let stability: StabilityStageOutput = from_json("stability stage output", &stability_json)?;
     let runs = (0..PERTURBATIONS)
         .map(|index| {
             let out = to_json("perturb stage output", &perturb_stage(&ctx, &trim, index)?)?;
             from_json("perturb stage output", &out)
         })
         .collect::<Result<Vec<PerturbStageOutput>, RecipeError>>()?;
-    let evaluation = to_json("evaluation", &assemble_stage(spec, &trim, &runs)?)?;
+    let evaluation = to_json(
+        "evaluation",
+        &assemble_stage(spec, &trim, &stability, &runs)?,
+    )?;
     from_json("evaluation", &evaluation)
 }
 

@@ -1,5 +1,6 @@
-//! Stage 1, `trim`: coupled trim, Floquet stability and root loads of the design,
-//! and the root loads of the study's baseline design.
+//! Stage 1, `trim`: coupled trim, mode frequencies and root loads of the design,
+//! and the root loads of the study's baseline design. The Floquet stability about
+//! the trim is the next stage's (`stability_stage`).
 
 use serde::{Deserialize, Serialize};
 
@@ -9,9 +10,7 @@ use crate::rotor::{
     AircraftForces, PeakToPeak, Perturbation, RotorModel, Solved, TrimState, conditions_at,
     root_loads, trim,
 };
-use crate::setup::analysis::{rotor_speed, stability_options};
 use crate::setup::{DesignValues, RotorSetup, rotor_setup};
-use crate::stability::{StabilityReport, stability_at_trim};
 use rotor_api::StudySpec;
 
 /// Rotating natural frequency of one basis mode (the modal model's, in vacuo).
@@ -35,7 +34,8 @@ pub struct BaselineLoads {
     pub trim_residual_norm: f64,
 }
 
-/// Output of the `trim` stage: the input of every `perturb` job and of `assemble`.
+/// Output of the `trim` stage: the input of the `stability` job, of every
+/// `perturb` job and of `assemble`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrimStageOutput {
     /// The design's variable values.
@@ -59,8 +59,6 @@ pub struct TrimStageOutput {
     pub trim_forces: AircraftForces,
     /// The basis modes' rotating frequencies, basis order.
     pub modes: Vec<ModeFrequency>,
-    /// Floquet characteristic exponents about the trim (Eq. 5).
-    pub stability: StabilityReport,
     /// Peak-to-peak root loads of the design (m0Ω²R³).
     pub root_loads: PeakToPeak,
     /// Peak-to-peak root loads of the baseline design.
@@ -97,8 +95,8 @@ fn mode_frequencies(model: &RotorModel) -> Vec<ModeFrequency> {
         .collect()
 }
 
-/// Trims the design, analyses its stability and root loads, and (unless the
-/// design is the baseline) trims the baseline design for its root loads.
+/// Trims the design, computes its root loads and mode frequencies, and (unless
+/// the design is the baseline) trims the baseline design for its root loads.
 pub fn trim_stage(ctx: &DesignContext) -> Result<TrimStageOutput, RecipeError> {
     trim_stage_with(ctx, |spec| baseline_loads(spec).map(Box::new))
 }
@@ -128,13 +126,6 @@ where
     let s = &ctx.setup;
     let solved = trimmed(s, "design")?;
     let state = &solved.state;
-    let stability = stability_at_trim(
-        &s.model,
-        &s.aircraft,
-        state,
-        rotor_speed(&ctx.spec),
-        &stability_options(&ctx.spec),
-    )?;
     let loads = peak_to_peak(s, state);
     let is_baseline = ctx.is_baseline();
     let baseline_loads = if is_baseline {
@@ -158,7 +149,6 @@ where
         side_force: solved.balance.total.force[1],
         trim_forces: AircraftForces::from_body(&solved.balance.total),
         modes: mode_frequencies(&s.model),
-        stability,
         root_loads: loads,
         baseline_loads,
     })

@@ -12,7 +12,7 @@
 //! instead of computing they sleep for the job's duration. The durations are the
 //! real ones of each stage on this machine, measured in this process at start
 //! (`rotor_physics::recipe`, the baseline design of each study file, median of 5);
-//! the outputs of the trim and perturbation jobs are those real outputs (the
+//! the outputs of the trim, stability and perturbation jobs are those real outputs (the
 //! coordinator checks their shape), and the assembly answers an analytic
 //! evaluation of the design's variables with the study's constraint names, so the
 //! optimizer moves as it would. `--kind sweep` submits sweeps instead (every
@@ -28,7 +28,9 @@
 use rotor_api::client::Client;
 use rotor_api::{JobResult, LeaseRequest, Stage, StudySpec};
 use rotor_e2e::Server;
-use rotor_physics::recipe::{DesignContext, assemble_stage, perturb_stage, trim_stage};
+use rotor_physics::recipe::{
+    DesignContext, assemble_stage, perturb_stage, stability_stage, trim_stage,
+};
 use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -40,9 +42,11 @@ const TOKEN: &str = "fleet-bench-0123456789abcdef";
 struct Profile {
     spec: StudySpec,
     trim_s: f64,
+    stability_s: f64,
     perturb_s: Vec<f64>,
     assemble_s: f64,
     trim: serde_json::Value,
+    stability: serde_json::Value,
     perturb: Vec<serde_json::Value>,
 }
 
@@ -67,6 +71,7 @@ fn profile(file: &str) -> Profile {
     let spec = StudySpec::from_toml_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     let ctx = DesignContext::new(&spec, &BTreeMap::new()).unwrap();
     let (trim, trim_s) = timed(|| trim_stage(&ctx).unwrap());
+    let (stability, stability_s) = timed(|| stability_stage(&ctx, &trim).unwrap());
     let mut perturb = Vec::new();
     let mut perturb_s = Vec::new();
     for index in 0..rotor_api::PERTURBATIONS {
@@ -74,27 +79,34 @@ fn profile(file: &str) -> Profile {
         perturb.push(p);
         perturb_s.push(s);
     }
-    let (_, assemble_s) = timed(|| assemble_stage(&spec, &trim, &perturb).unwrap());
+    let (_, assemble_s) = timed(|| assemble_stage(&spec, &trim, &stability, &perturb).unwrap());
     Profile {
         trim: serde_json::to_value(&trim).unwrap(),
+        stability: serde_json::to_value(&stability).unwrap(),
         perturb: perturb
             .iter()
             .map(|p| serde_json::to_value(p).unwrap())
             .collect(),
         spec,
         trim_s,
+        stability_s,
         perturb_s,
         assemble_s,
     }
 }
 
 impl Profile {
-    /// Work and longest chain of one design (s).
+    /// Work and longest chain of one design (s): the trim, then the stability
+    /// and the ten perturbations in parallel, then the assembly.
     fn design(&self) -> (f64, f64) {
         let p: f64 = self.perturb_s.iter().sum();
-        let longest = self.perturb_s.iter().copied().fold(0.0, f64::max);
+        let longest = self
+            .perturb_s
+            .iter()
+            .copied()
+            .fold(self.stability_s, f64::max);
         (
-            self.trim_s + p + self.assemble_s,
+            self.trim_s + self.stability_s + p + self.assemble_s,
             self.trim_s + longest + self.assemble_s,
         )
     }
@@ -102,6 +114,7 @@ impl Profile {
     fn duration(&self, stage: Stage) -> f64 {
         match stage {
             Stage::Trim => self.trim_s,
+            Stage::Stability => self.stability_s,
             Stage::Perturb { index } => self.perturb_s[index as usize],
             _ => self.assemble_s,
         }
@@ -111,6 +124,7 @@ impl Profile {
     fn output(&self, stage: Stage, input: &serde_json::Value) -> serde_json::Value {
         match stage {
             Stage::Trim => self.trim.clone(),
+            Stage::Stability => self.stability.clone(),
             Stage::Perturb { index } => self.perturb[index as usize].clone(),
             _ => {
                 let vars = &input["design"]["variables"];

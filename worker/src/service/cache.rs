@@ -1,4 +1,4 @@
-//! What the twelve jobs of a design share, kept between jobs in this worker: the
+//! What the thirteen jobs of a design share, kept between jobs in this worker: the
 //! design's set-up ([`DesignContext`]: the tuned blade and its modal model) and
 //! the study's baseline root loads (the baseline design's trim, Eqs. 6-7), so a
 //! perturbation job does not tune the blade again and a trim job does not trim the

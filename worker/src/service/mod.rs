@@ -207,7 +207,12 @@ fn lease_loop(
     stop: &AtomicBool,
 ) -> Result<(), String> {
     let client = Client::new(&opts.server, Some(opts.token.clone()));
-    let mut kinds = vec![JobKind::Trim, JobKind::Perturb, JobKind::Assemble];
+    let mut kinds = vec![
+        JobKind::Trim,
+        JobKind::Stability,
+        JobKind::Perturb,
+        JobKind::Assemble,
+    ];
     if !opts.config.commands.is_empty() {
         kinds.push(JobKind::External);
     }
