@@ -13,6 +13,17 @@ use crate::optimize::Outcome;
 use crate::store::{Conn, designs, jobs, studies};
 use crate::study_problem;
 
+/// A completion's output as judged before it is stored.
+enum Judged {
+    /// Not what its stage produces: refused, a failed attempt of the job.
+    Malformed(String),
+    /// A well-formed intermediate output (its children may become ready).
+    Intermediate,
+    /// The design's last output, checked against the study: its evaluation, or
+    /// why its values fail the design.
+    Evaluation(Result<study_problem::Checked, study_problem::EvaluationError>),
+}
+
 /// A completion waiting for the write lock.
 pub(crate) struct PendingCompletion {
     id: i64,
@@ -228,7 +239,8 @@ impl Scheduler {
                 job.study, hold.analysis
             )));
         }
-        if let Some(why) = self.malformed(tx, fx, &job, &r.output).await? {
+        let judged = self.judge(tx, fx, &job, &r.output).await?;
+        if let Judged::Malformed(why) = &judged {
             let reason = format!("invalid {} output: {why}", job.kind_name());
             let status = self
                 .give_up_or_retry(tx, fx, &job, &hold, &reason, true)
@@ -272,38 +284,45 @@ impl Scheduler {
         }
         let span = tracing::info_span!("job", job = job.id, study = %job.study,
             design = job.design_idx, node = job.node, kind = job.kind_name());
-        self.store_output(tx, fx, &job, &hold, r, now)
+        self.store_output(tx, fx, &job, &hold, judged, now)
             .instrument(span)
             .await?;
         Ok(ReportStatus::Accepted)
     }
 
-    /// Why `output` is not what `job`'s stage produces, if it is not: a built-in
+    /// Judges `output` once: is it what `job`'s stage produces — a built-in
     /// intermediate stage's output type (`rotor_physics::recipe::check_stage_output`),
     /// or for the design's last job an evaluation of this study (its shape and its
-    /// constraints' names; the values are judged when it is stored).
-    async fn malformed(
+    /// constraints' names) — and, for the last job, the evaluation as checked (its
+    /// values may still fail the design when it is stored).
+    async fn judge(
         &self,
         tx: &mut Conn,
         fx: &mut Effects,
         job: &LiveJob,
         output: &serde_json::Value,
-    ) -> Result<Option<String>, SchedError> {
+    ) -> Result<Judged, SchedError> {
         if !job.is_last {
-            return Ok(rotor_physics::recipe::check_stage_output(job.stage, output).err());
+            return Ok(
+                match rotor_physics::recipe::check_stage_output(job.stage, output) {
+                    Ok(()) => Judged::Intermediate,
+                    Err(why) => Judged::Malformed(why),
+                },
+            );
         }
         let Some(st) = self.take_study(tx, fx, &job.study).await? else {
             return Err(SchedError::Internal("job without study".into()));
         };
-        let why = st
+        let checked = st
             .history
             .get(job.design_idx as usize)
-            .map(|e| study_problem::check_evaluation(&st.spec, &e.variables, output))
-            .and_then(|r| r.err())
-            .filter(|e| e.is_malformed())
-            .map(|e| e.to_string());
+            .map(|e| study_problem::check_evaluation(&st.spec, &e.variables, output));
         fx.studies.insert(st.id.clone(), st);
-        Ok(why)
+        match checked {
+            None => Err(SchedError::Internal("job without design".into())),
+            Some(Err(e)) if e.is_malformed() => Ok(Judged::Malformed(e.to_string())),
+            Some(c) => Ok(Judged::Evaluation(c)),
+        }
     }
 
     /// Stores an accepted output's consequences: for the design's last job, its
@@ -314,29 +333,24 @@ impl Scheduler {
         fx: &mut Effects,
         job: &LiveJob,
         hold: &LeaseHold,
-        r: &JobResult,
+        judged: Judged,
         now: i64,
     ) -> Result<(), SchedError> {
         let seconds = (now - hold.leased_ms).max(0) as f64 / 1000.0;
         fx.count("analysis_seconds", seconds);
         fx.count("jobs_completed", 1.0);
-        if !job.is_last {
+        let Judged::Evaluation(checked) = judged else {
             // From the database, which sees every completion of this batch so far.
             let ready = jobs::release_children(tx, &job.study, job.design_idx).await?;
             fx.ready.extend(ready.into_iter().map(|id| (id, None)));
             return Ok(());
-        }
+        };
         let Some(mut st) = self.take_study(tx, fx, &job.study).await? else {
             return Err(SchedError::Internal("job without study".into()));
         };
         let idx = job.design_idx;
         let r = async {
-            let variables = st
-                .history
-                .get(idx as usize)
-                .map(|e| e.variables.clone())
-                .ok_or_else(|| SchedError::Internal("job without design".into()))?;
-            match study_problem::check_evaluation(&st.spec, &variables, &r.output) {
+            match checked {
                 Ok(checked) => {
                     let constraints = serde_json::to_string(&checked.constraints)?;
                     let evaluation = serde_json::to_string(&checked.evaluation)?;
