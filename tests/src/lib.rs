@@ -23,10 +23,13 @@ pub struct Binaries {
 }
 
 /// Builds `rotor-server`, `rotor` and `rotor-worker` once per test process (a nested
-/// cargo build in the same target directory) and returns their paths.
+/// cargo build in the same target directory and profile) and returns their paths.
 pub fn binaries() -> &'static Binaries {
     static B: OnceLock<Binaries> = OnceLock::new();
     B.get_or_init(|| {
+        // The profile of the running executable: a release bench builds (or checks)
+        // the release binaries it starts, not a whole debug build beside them.
+        let release = target_dir().ends_with("release");
         let status = Command::new(env!("CARGO"))
             .args([
                 "build",
@@ -38,6 +41,7 @@ pub fn binaries() -> &'static Binaries {
                 "rotor-e2e",
                 "--bins",
             ])
+            .args(release.then_some("--release"))
             .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
             .status()
             .expect("cargo build runs");

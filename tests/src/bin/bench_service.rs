@@ -2,7 +2,7 @@
 //! workers, and the 99th-percentile lease latency.
 //!
 //! `rotor-bench-service [--jobs N] [--repeat R] [--max-jobs C] [--complete batch|single]
-//! [--workers 1,2,8]`. Starts `rotor-server` on a temporary SQLite file, submits studies
+//! [--workers 1,2,8] [--json]`. Starts `rotor-server` on a temporary SQLite file, submits studies
 //! of one-job designs (an external analysis with a given starting set), and runs
 //! worker threads whose analysis is a no-op: each leases up to C jobs in one request
 //! (`max_jobs`, default 8; as a `rotor-worker --concurrency C` with all its slots
@@ -12,7 +12,8 @@
 //! cost (HTTP, SQLite transactions, the optimizer call after each evaluation). Each
 //! worker count runs R times (fresh database each); it prints the median jobs/s and
 //! the lease latency percentiles over all runs, and checks that every study finished
-//! with every design evaluated. Build it in release
+//! with every design evaluated. `--json` adds one last line, a JSON object with each
+//! run's jobs/s (for `bench/optuna_compare.py`). Build it in release
 //! (`cargo build --release -p rotor-e2e -p rotor-server --bins`): it starts the
 //! `rotor-server` next to itself.
 
@@ -46,9 +47,10 @@ fn study(k: usize) -> rotor_api::StudySpec {
 }
 
 const HELP: &str = "rotor-bench-service [--jobs N (2000)] [--repeat R (3)] [--max-jobs C (8)] \
-[--complete batch|single (batch)] [--workers LIST (1,2,8)]
+[--complete batch|single (batch)] [--workers LIST (1,2,8)] [--json]
 Jobs per second through a rotor-server (lease plus complete) with a no-op analysis;
 median and range over R runs per worker count, lease and completion latency percentiles.
+--json: a last line with one JSON object (each run's jobs/s, the percentiles, the load).
 The coordinator logs at ROTOR_SERVER_LOG (default warn) to stderr.";
 
 /// One worker's no-op answer to a lease.
@@ -200,7 +202,10 @@ fn main() {
     let max_jobs =
         arg(&args, "--max-jobs", 8).clamp(1, rotor_api::MAX_JOBS_PER_LEASE as usize) as u32;
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let json = args.iter().any(|a| a == "--json");
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    let load_start = load_avg(&load);
+    let mut rows = Vec::new();
     println!(
         "machine: {cores} cores, load average {}; {jobs} jobs per run, {repeat} runs per row, up to {max_jobs} jobs per lease request, completions {}",
         load.split_whitespace()
@@ -222,6 +227,7 @@ fn main() {
             lat.extend(l);
             clat.extend(c);
         }
+        let runs = rates.clone();
         rates.sort_by(f64::total_cmp);
         lat.sort_by(f64::total_cmp);
         clat.sort_by(f64::total_cmp);
@@ -240,6 +246,13 @@ fn main() {
                 percentile(&clat, 0.99)
             ),
         );
+        rows.push(serde_json::json!({
+            "workers": workers,
+            "jobs_per_s": runs,
+            "median": rates[rates.len() / 2],
+            "lease_ms_p50_p99": [percentile(&lat, 0.5), percentile(&lat, 0.99)],
+            "complete_ms_p50_p99": [percentile(&clat, 0.5), percentile(&clat, 0.99)],
+        }));
     }
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!(
@@ -249,4 +262,25 @@ fn main() {
             .collect::<Vec<_>>()
             .join(" ")
     );
+    if json {
+        let out = serde_json::json!({
+            "unit": "job: one lease, a no-op answer and its completion (a one-job design)",
+            "cores": cores,
+            "jobs": jobs,
+            "max_jobs": max_jobs,
+            "batch": batch,
+            "load_start": load_start,
+            "load_end": load_avg(&load),
+            "rows": rows,
+        });
+        println!("{out}");
+    }
+}
+
+/// The three load averages of `/proc/loadavg`.
+fn load_avg(text: &str) -> Vec<f64> {
+    text.split_whitespace()
+        .take(3)
+        .filter_map(|v| v.parse().ok())
+        .collect()
 }
