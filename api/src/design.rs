@@ -88,6 +88,12 @@ pub struct Evaluation {
     /// which the restoration phase minimizes; None where not computed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub restoration_objective: Option<f64>,
+    /// With several flight conditions: each condition's own objective (ζ_P at that
+    /// condition, 1/s), named by the condition, in the study's order; the
+    /// worst-case objective's bound formulation fits each of them. Empty (and
+    /// absent on the wire) for a one-condition study.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub condition_objectives: Vec<ConstraintValue>,
     /// Everything else the analysis reports (trim, frequencies, exponents,
     /// derivatives, eigenvalues, loads, iterations and residuals).
     #[serde(default)]
@@ -109,6 +115,7 @@ impl Evaluation {
             constraints,
             feasible,
             restoration_objective,
+            condition_objectives: Vec::new(),
             diagnostics,
         }
     }

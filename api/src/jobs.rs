@@ -69,6 +69,8 @@ pub enum JobKind {
     Assemble,
     /// One run of an external analysis command.
     External,
+    /// A multi-condition design's evaluation from its conditions' evaluations.
+    Combine,
 }
 
 crate::states::names!(JobKind, "job kind", {
@@ -77,6 +79,7 @@ crate::states::names!(JobKind, "job kind", {
     Perturb => "perturb",
     Assemble => "assemble",
     External => "external",
+    Combine => "combine",
 });
 
 /// A unit of work handed to a worker.

@@ -3,6 +3,7 @@
 
 #[cfg(feature = "client")]
 pub mod client;
+pub mod conditions;
 pub mod design;
 pub mod diagnostics;
 pub mod error;

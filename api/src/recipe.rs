@@ -41,6 +41,9 @@ pub enum Stage {
     Assemble,
     /// An external analysis command (from the worker's own configuration).
     External,
+    /// A study with several flight conditions: the design's evaluation from each
+    /// condition's (`rotor_api::conditions::combine`).
+    Combine,
 }
 
 impl Stage {
@@ -52,6 +55,7 @@ impl Stage {
             Stage::Perturb { .. } => JobKind::Perturb,
             Stage::Assemble => JobKind::Assemble,
             Stage::External => JobKind::External,
+            Stage::Combine => JobKind::Combine,
         }
     }
 }
@@ -65,40 +69,66 @@ pub struct StageNode {
     pub stage: Stage,
     /// Indices into the graph of the parents, in the order their outputs are passed.
     pub parents: Vec<usize>,
+    /// The flight condition (index into the study's `conditions`) whose
+    /// one-condition study ([`StudySpec::at_condition`]) the job runs on; `None`
+    /// for a `[flight]` study and for the `combine` node.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub condition: Option<u32>,
 }
 
 /// The job graph of one design of `spec`, parents before children. The last node's
 /// output is the design's `Evaluation`.
+///
+/// With `[[conditions]]`: condition by condition, each condition's own graph (the
+/// graph below, its nodes' `condition` set, parents shifted), then one `combine`
+/// node whose parents are the conditions' last nodes in the study's order. Every
+/// condition's jobs are independent of the other conditions'.
 pub fn job_graph(spec: &StudySpec) -> Vec<StageNode> {
+    if !spec.has_conditions() {
+        return condition_graph(spec);
+    }
+    let mut g = Vec::new();
+    let mut lasts = Vec::new();
+    for i in 0..spec.conditions.len() {
+        let Some(one) = spec.at_condition(i) else {
+            continue;
+        };
+        let offset = g.len();
+        for node in condition_graph(&one) {
+            g.push(StageNode {
+                stage: node.stage,
+                parents: node.parents.iter().map(|p| p + offset).collect(),
+                condition: Some(i as u32),
+            });
+        }
+        lasts.push(g.len() - 1);
+    }
+    g.push(StageNode {
+        stage: Stage::Combine,
+        parents: lasts,
+        condition: None,
+    });
+    g
+}
+
+/// The graph of a one-condition study.
+fn condition_graph(spec: &StudySpec) -> Vec<StageNode> {
+    let node = |stage, parents| StageNode {
+        stage,
+        parents,
+        condition: None,
+    };
     match spec.analysis {
-        AnalysisChoice::External(_) => vec![StageNode {
-            stage: Stage::External,
-            parents: vec![],
-        }],
+        AnalysisChoice::External(_) => vec![node(Stage::External, vec![])],
         _ => {
-            let mut g = vec![
-                StageNode {
-                    stage: Stage::Trim,
-                    parents: vec![],
-                },
-                StageNode {
-                    stage: Stage::Stability,
-                    parents: vec![0],
-                },
-            ];
+            let mut g = vec![node(Stage::Trim, vec![]), node(Stage::Stability, vec![0])];
             for index in 0..PERTURBATIONS {
-                g.push(StageNode {
-                    stage: Stage::Perturb { index },
-                    parents: vec![0],
-                });
+                g.push(node(Stage::Perturb { index }, vec![0]));
             }
             // Trim, stability, then the perturbations in index order.
             let mut parents = vec![0, 1];
             parents.extend(2..2 + PERTURBATIONS as usize);
-            g.push(StageNode {
-                stage: Stage::Assemble,
-                parents,
-            });
+            g.push(node(Stage::Assemble, parents));
             g
         }
     }

@@ -114,6 +114,10 @@ pub struct DesignView {
     /// f, when evaluated.
     #[serde(default)]
     pub objective: Option<f64>,
+    /// With several flight conditions: the objective (ζ_P, 1/s) at each, by
+    /// condition name, when evaluated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub condition_objectives: Option<BTreeMap<String, f64>>,
     /// Every g ≤ 0 (behaviour, then linear) by name, when evaluated.
     #[serde(default)]
     pub constraints: Option<BTreeMap<String, f64>>,

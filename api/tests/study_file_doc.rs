@@ -15,10 +15,11 @@ use std::collections::BTreeSet;
 use rotor_api::StudySpec;
 use rotor_api::study::VariableTarget;
 
-const FILES: [&str; 3] = [
+const FILES: [&str; 4] = [
     "case1-soft-inplane.toml",
     "case2-stiff-inplane.toml",
     "case3-starting-set.toml",
+    "case4-speed-range.toml",
 ];
 
 /// Tables whose keys are the user's design-variable names rather than fields; the doc
@@ -31,10 +32,15 @@ const NAME_MAPS: [&str; 4] = [
 ];
 const NAME_KEY: &str = "<variable>";
 
+/// Tables whose keys are the study's condition names; the doc writes `<condition>`.
+const CONDITION_MAPS: [&str; 1] = ["objective.weights"];
+const CONDITION_KEY: &str = "<condition>";
+
 /// Tables holding one alternative of an enum (and the tail, whose size is one of two
 /// exclusive fields): a fragment that sets one replaces the base's table instead of
 /// merging into it.
-const ENUM_TABLES: [&str; 4] = [
+const ENUM_TABLES: [&str; 5] = [
+    "objective",
     "rotor.sections",
     "analysis",
     "optimizer.starting_set",
@@ -42,7 +48,8 @@ const ENUM_TABLES: [&str; 4] = [
 ];
 
 /// Every enum of the spec, by the path of its value.
-const ENUM_PATHS: [&str; 6] = [
+const ENUM_PATHS: [&str; 7] = [
+    "objective.kind",
     "rotor.sections",
     "analysis",
     "optimizer.starting_set",
@@ -127,6 +134,29 @@ name = "aircraft.tail.area_ratio"
 bounds = { lower = 0.04, upper = 0.08 }
 "#;
 
+/// Case 4's other objectives and every optional field of a condition.
+const CONDITIONS_AT: &str = r#"
+[[conditions]]
+name = "hover_ige"
+advance_ratio = 0.0
+weight_coefficient = 0.0045
+cg_ahead_of_mast = 0.01
+cg_below_hub = 0.2
+air_density_kg_m3 = 1.0
+constraints = ["aeroelastic_stability", "root_flap_bending"]
+[[conditions]]
+name = "cruise"
+advance_ratio = 0.3
+[objective]
+kind = "condition"
+condition = "cruise"
+"#;
+const CONDITIONS_WEIGHTED: &str = r#"
+[objective]
+kind = "weighted_sum"
+weights = { mu10 = 1.0, mu35 = 2.0 }
+"#;
+
 fn root() -> String {
     format!("{}/..", env!("CARGO_MANIFEST_DIR"))
 }
@@ -173,6 +203,10 @@ fn parse_merged(base: toml::Table, frag: &str, what: &str) -> StudySpec {
         .parse()
         .unwrap_or_else(|e| panic!("{what}: not TOML: {e}\n{frag}"));
     let mut t = base;
+    // `[[conditions]]` takes the place of the base's `[flight]`.
+    if frag.contains_key("conditions") {
+        t.remove("flight");
+    }
     merge(&mut t, &frag, "");
     let text = toml::to_string(&t).unwrap();
     StudySpec::from_toml_str(&text).unwrap_or_else(|e| panic!("{what}: {e}\n{text}"))
@@ -202,6 +236,8 @@ fn coverage_specs() -> Vec<(String, StudySpec)> {
         ("SWEEP_GRID", FILES[0], SWEEP_GRID),
         ("SWEEP_LHS", FILES[0], SWEEP_LHS),
         ("FULL_TUNED_GIVEN", FILES[1], FULL_TUNED_GIVEN),
+        ("CONDITIONS_AT", FILES[3], CONDITIONS_AT),
+        ("CONDITIONS_WEIGHTED", FILES[3], CONDITIONS_WEIGHTED),
         ("DISTRIBUTION_EXTERNAL", FILES[2], DISTRIBUTION_EXTERNAL),
     ] {
         specs.push((name.into(), parse_merged(study_table(base), frag, name)));
@@ -286,6 +322,8 @@ fn walk_toml(path: &str, v: &toml::Value, out: &mut Paths) {
 fn key_of<'a>(path: &str, key: &'a str) -> &'a str {
     if NAME_MAPS.contains(&path) {
         NAME_KEY
+    } else if CONDITION_MAPS.contains(&path) {
+        CONDITION_KEY
     } else {
         key
     }
@@ -296,7 +334,10 @@ fn table_at(path: &str, out: &mut Paths) {
         out.tables.insert(path.to_string());
     }
     let element = path.replace("[]", "");
-    if !NAME_MAPS.contains(&path) && !ENUM_PATHS.iter().any(|e| e.replace("[]", "") == element) {
+    if !NAME_MAPS.contains(&path)
+        && !CONDITION_MAPS.contains(&path)
+        && !ENUM_PATHS.iter().any(|e| e.replace("[]", "") == element)
+    {
         out.structs.insert(path.to_string());
     }
 }
@@ -351,6 +392,10 @@ fn element<'a>(v: &'a mut toml::Value, segment: &str) -> Option<&'a mut toml::Va
 fn expected(t: toml::Table, what: &str) -> Vec<String> {
     let text = toml::to_string(&t).unwrap();
     let e = StudySpec::from_toml_str(&text).expect_err(what);
+    // An enum alternative without fields (`[objective] kind = "worst_case"`).
+    if e.message == format!("unknown field `{PROBE}`, there are no fields") {
+        return Vec::new();
+    }
     let unknown = [
         format!("unknown field `{PROBE}`, expected"),
         format!("unknown variant `{PROBE}`, expected"),
@@ -536,8 +581,8 @@ fn enum_values_are_listed_in_their_rows() {
         );
         listed += 1;
     }
-    // Six targets, two T_F methods, "builtin", three sweep kinds.
-    assert_eq!(listed, 12);
+    // Six targets, two T_F methods, "builtin", three sweep kinds, three objectives.
+    assert_eq!(listed, 15);
 }
 
 #[test]

@@ -63,7 +63,7 @@ fn case1_holds_the_paper_values() {
         panic!("case 1 is tuned");
     };
     assert_eq!((t.flap_frequency, t.lag_frequency), (1.12, 0.73));
-    assert_eq!(s.flight.advance_ratio, 0.3);
+    assert_eq!(s.flight.as_ref().unwrap().advance_ratio, 0.3);
     assert_eq!(s.aircraft.weight_coefficient, 0.005);
     assert_eq!(
         (s.aircraft.cg_ahead_of_mast, s.aircraft.cg_below_hub),

@@ -56,7 +56,10 @@ fn tail_alone_gives_the_hand_derived_z_w_m_w_m_q() {
     // No load at trim: the same trim.
     assert!((t.trim.state.pitch_attitude - theta).abs() < 1e-9);
     let spec = StudySpec::from_json_str(&with.to_string()).unwrap();
-    let (mu, a) = (spec.flight.advance_ratio, spec.rotor.lift_slope);
+    let (mu, a) = (
+        spec.flight.as_ref().unwrap().advance_ratio,
+        spec.rotor.lift_slope,
+    );
     let l = spec.aircraft.tail.arm;
     // Paper units (/σ): k/σ = (S_t a_t/(σ a A))·a.
     let k = ratio * a;
@@ -88,7 +91,10 @@ fn fuselage_moment_slope_alone_gives_the_hand_derived_m_w() {
     let f = diagnostics(&with);
     assert!((f.trim.state.pitch_attitude - theta).abs() < 1e-9);
     let spec = StudySpec::from_json_str(&with.to_string()).unwrap();
-    let (mu, sigma) = (spec.flight.advance_ratio, spec.rotor.solidity_ratio());
+    let (mu, sigma) = (
+        spec.flight.as_ref().unwrap().advance_ratio,
+        spec.rotor.solidity_ratio(),
+    );
     let (pb, pf) = (&b.flight.derivatives_paper, &f.flight.derivatives_paper);
     // M = ½|U|² m_1 (α_f − θ_F): ∂α_f/∂w = cos θ_F/μ, so M_w = ½μ m_1 cos θ_F; no
     // force, no pitch-rate term.

@@ -176,7 +176,7 @@ fn baseline_has_the_physical_signs_and_an_unstable_phugoid() {
 
     let a = &spec.aircraft;
     let (mu, asig) = (
-        spec.flight.advance_ratio,
+        spec.flight.as_ref().unwrap().advance_ratio,
         spec.rotor.lift_slope * spec.rotor.solidity_ratio(),
     );
     // ρ ΩR A / m = g / (C_W ΩR).
@@ -206,7 +206,7 @@ fn baseline_has_the_physical_signs_and_an_unstable_phugoid() {
 #[test]
 fn hover_has_the_physical_signs() {
     let mut spec = common::study("case1-soft-inplane.toml");
-    spec.flight.advance_ratio = 0.0;
+    spec.flight.as_mut().unwrap().advance_ratio = 0.0;
     spec.validate().unwrap();
     let e = rotor_physics::recipe::evaluate(&spec, &BTreeMap::new()).unwrap();
     let d = Diagnostics::of(&e).unwrap();

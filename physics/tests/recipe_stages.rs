@@ -32,8 +32,14 @@ fn staged(spec: &StudySpec, design: &Design) -> Evaluation {
     let graph = job_graph(spec);
     let mut outputs: Vec<String> = Vec::new();
     for node in &graph {
+        // A condition's job runs on that condition's study, as the coordinator
+        // sends it.
+        let study = match node.condition {
+            Some(i) => spec.at_condition(i as usize).unwrap(),
+            None => spec.clone(),
+        };
         let input = JobInput {
-            study: spec.clone(),
+            study,
             design: design.clone(),
             stage: node.stage,
             parents: node
@@ -47,6 +53,42 @@ fn staged(spec: &StudySpec, design: &Design) -> Evaluation {
         outputs.push(serde_json::to_string(&out).unwrap());
     }
     serde_json::from_str(outputs.last().unwrap()).unwrap()
+}
+
+/// Case 4 (four flight conditions, worst case): the staged graph of 53 jobs gives
+/// the in-process `evaluate` bit for bit, and its μ = 0.3 condition is case 1's
+/// evaluation bit for bit (the same study but for the list of conditions).
+#[test]
+fn a_multi_condition_design_is_its_conditions_evaluated_alone() {
+    let case4 = common::study("case4-speed-range.toml");
+    let case1 = common::study("case1-soft-inplane.toml");
+    let d = design(&[("gj", 0.9), ("x_i", 0.01), ("x_a", -0.02)]);
+    let local = evaluate(&case4, &d.variables).unwrap();
+    let distributed = staged(&case4, &d);
+    assert_eq!(
+        serde_json::to_string(&local).unwrap(),
+        serde_json::to_string(&distributed).unwrap()
+    );
+    let alone = evaluate(&case1, &d.variables).unwrap();
+    let mu30 = &local.diagnostics["conditions"][2];
+    assert_eq!(mu30["name"], "mu30");
+    assert_eq!(mu30["diagnostics"], alone.diagnostics);
+    assert_eq!(
+        mu30["objective"].as_f64().unwrap().to_bits(),
+        alone.objective.to_bits()
+    );
+    for c in &alone.constraints {
+        let at = local.constraint(&format!("{}@mu30", c.name)).unwrap();
+        assert_eq!(at.to_bits(), c.value.to_bits(), "{}", c.name);
+    }
+    // The worst case is the largest ζ_P, here at the highest speed.
+    let worst = local
+        .condition_objectives
+        .iter()
+        .map(|c| c.value)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(local.objective, worst);
+    assert_eq!(local.constraints.len(), 36);
 }
 
 fn bits(e: &Evaluation) -> Vec<u64> {

@@ -379,6 +379,9 @@
     const xLabel = 'design index k (–)';
     const objSeries = [seriesOf(hist, hist.study.name, COLORS[0], (p) => p.design.objective)];
     if (other) objSeries.push(seriesOf(other, `${other.study.name} (compare)`, COLORS[1], (p) => p.design.objective, { dash: '5 3' }));
+    // Several flight conditions: the objective at each, side by side.
+    const conditions = [...new Set(hist.points.flatMap((p) => Object.keys(p.design.condition_objectives || {})))];
+    conditions.forEach((c, i) => objSeries.push(seriesOf(hist, `at ${c}`, COLORS[(i + 2) % COLORS.length], (p) => (p.design.condition_objectives || {})[c], { dash: '2 2' })));
     figs.push(chart({ id: 'fig-objective', title: 'Objective (Fig. 2; filled: infeasible)', xLabel, yLabel: hist.objective_label, series: objSeries, xInteger: true, note: 'filled markers: infeasible designs' }));
     hist.variables.forEach((v, i) => {
       const series = [seriesOf(hist, hist.study.name, COLORS[(i + 2) % COLORS.length], (p) => p.design.variables[v.name])];
@@ -395,16 +398,17 @@
       figs.push(chart({ id: 'fig-damping', title: 'Damping of the least stable blade modes (Fig. 6)', xLabel, yLabel: 'Floquet exponent real part ζ (1/rev)', series: least.map((m, i) => seriesOf(hist, m, COLORS[(i + 4) % COLORS.length], (p) => named(p.exponents, m))), xInteger: true, refs: [{ y: 0, label: 'neutral' }] }));
     }
     if (hist.points.some((p) => p.root_load_ratios.length)) {
-      figs.push(chart({ id: 'fig-loads', title: 'Root-load ratios to the baseline (Fig. 7)', xLabel, yLabel: 'design / baseline peak-to-peak (–)', series: ['M_yR/M_yRB', 'M_xR/M_xRB'].map((n, i) => seriesOf(hist, n, COLORS[i + 5], (p) => named(p.root_load_ratios, n))), xInteger: true, refs: [{ y: 1, label: 'baseline' }] }));
+      figs.push(chart({ id: 'fig-loads', title: 'Root-load ratios to the baseline (Fig. 7)', xLabel, yLabel: 'design / baseline peak-to-peak (–)', series: [...new Set(hist.points.flatMap((p) => p.root_load_ratios.map((r) => r.name)))].map((n, i) => seriesOf(hist, n, COLORS[(i + 5) % COLORS.length], (p) => named(p.root_load_ratios, n))), xInteger: true, refs: [{ y: 1, label: 'baseline' }] }));
     }
     figs.push(chart({ id: 'fig-constraints', title: 'Constraints g (≤ 0 satisfied)', xLabel, yLabel: 'g (normalized, –)', series: hist.constraints.map((n, i) => seriesOf(hist, n, COLORS[i % COLORS.length], (p) => (p.design.constraints ? p.design.constraints[n] : undefined))), xInteger: true, refs: [{ y: 0, label: 'g = 0' }] }));
     if (hist.points.some((p) => p.poles.length)) {
       const last = hist.points.filter((p) => p.poles.length).slice(-1)[0];
       const poles = (mode, shape, color) => ({
         name: mode === 'phugoid' ? 'phugoid' : 'short period', color, line: false,
-        points: hist.points.flatMap((p) => p.poles.filter((q) => q.mode === mode).map((q) => ({
+        // `phugoid`, or with several flight conditions `phugoid@mu30`.
+        points: hist.points.flatMap((p) => p.poles.filter((q) => q.mode === mode || q.mode.startsWith(`${mode}@`)).map((q) => ({
           x: q.re, y: q.im, shape, filled: p === last, big: p === last,
-          label: `design ${p.design.index} ${mode.replace('_', ' ')}: ${complex(q.re, q.im)} 1/s`,
+          label: `design ${p.design.index} ${q.mode.replace('_', ' ')}: ${complex(q.re, q.im)} 1/s`,
         }))),
       });
       figs.push(chart({ id: 'fig-poles', title: 'Flight poles in the s-plane (Fig. 8)', xLabel: 'real part (1/s)', yLabel: 'imaginary part (rad/s)', series: [poles('phugoid', 'circle', COLORS[0]), poles('short_period', 'square', COLORS[1])], xZero: true, refs: [{ y: 0, label: '' }], note: `filled: latest design (${last.design.index})` }));
@@ -580,6 +584,20 @@
     if (d.constraints) {
       const rows = Object.entries(d.constraints).sort((a, b) => b[1] - a[1]).map(([n, g]) => [n, fmt(g), fmt(-g), el('span', { class: g > 0 ? 'bad' : 'ok' }, g > 0 ? 'violated' : 'satisfied')]);
       cards.push(card('Constraints (g ≤ 0)', simpleTable('constraints-table', ['constraint', 'g (–)', 'margin −g (–)', 'status'], rows)));
+    }
+    if (Array.isArray(dg.conditions)) {
+      // Several flight conditions: one row each, side by side.
+      const rows = dg.conditions.map((c) => {
+        const f = (c.diagnostics || {}).flight || {};
+        const ph = (f.modes || {}).phugoid;
+        const lag = ((c.diagnostics || {}).stability || {}).exponents || [];
+        const lags = lag.filter((e) => e.kind === 'lag').sort((a, b) => b.real_per_rev - a.real_per_rev);
+        return [c.name, fmt(c.advance_ratio), fmt(c.objective), ph ? complex(ph.roots[0].re, ph.roots[0].im) : '—',
+          lags.length ? `${lags[0].kind} ${lags[0].ordinal}: ${fmt(lags[0].real_per_rev)}` : '—',
+          fmt(f.t_f_s), el('span', { class: c.feasible ? 'ok' : 'bad' }, c.feasible ? 'feasible' : 'infeasible')];
+      });
+      cards.push(card(`Flight conditions (objective: ${dg.objective_kind || '—'})`, simpleTable('conditions-table',
+        ['condition', 'μ (–)', 'ζ_P (1/s)', 'phugoid root (1/s)', 'least damped lag ζ (1/rev)', 'T_F (s)', 'status'], rows)));
     }
     if (dg.flight) {
       const f = dg.flight;

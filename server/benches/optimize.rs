@@ -24,6 +24,7 @@ fn evaluate(x: &[f64]) -> Outcome {
         constraints: vec![g],
         restoration_objective: None,
         needs_restoration: false,
+        objective_terms: Vec::new(),
     }
 }
 

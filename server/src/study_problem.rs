@@ -5,7 +5,7 @@
 //! appended to the behaviour constraints: the optimizer sees `behaviour + linear`
 //! constraints and fits every one of them.
 
-use rotor_api::study::{AnalysisChoice, StartingSet};
+use rotor_api::study::{ObjectiveSpec, StartingSet};
 use rotor_api::{DesignPhase, Evaluation, StudyPhase, StudySpec};
 
 use crate::optimize::{
@@ -79,6 +79,9 @@ pub fn problem(spec: &StudySpec) -> Problem {
         itrm: o.stall_designs,
     };
     p.feasibility_tolerance = o.feasibility_tolerance;
+    if let Some(ObjectiveSpec::WorstCase {}) = spec.objective_over_conditions() {
+        p.objective_terms = spec.conditions.len();
+    }
     p.funnel = if o.funnel {
         Funnel::Margin {
             margin: 0.0,
@@ -205,6 +208,23 @@ pub fn check_evaluation(
         bounded(format!("constraint {n}"), c.value)?;
     }
     bounded("objective", evaluation.objective)?;
+    let conditions: Vec<&str> = spec.conditions.iter().map(|c| c.name.as_str()).collect();
+    if evaluation.condition_objectives.len() != conditions.len() {
+        return Err(EvaluationError::Count {
+            got: evaluation.condition_objectives.len(),
+            expected: conditions.len(),
+            names: format!("condition objectives {}", conditions.join(", ")),
+        });
+    }
+    for (c, n) in evaluation.condition_objectives.iter().zip(&conditions) {
+        if c.name != *n {
+            return Err(EvaluationError::Name {
+                got: c.name.clone(),
+                expected: n.to_string(),
+            });
+        }
+        bounded(format!("objective at {n}"), c.value)?;
+    }
     if let Some(r) = evaluation.restoration_objective {
         bounded("restoration objective", r)?;
     }
@@ -226,6 +246,18 @@ pub fn outcome(spec: &StudySpec, checked: &Checked) -> Outcome {
         constraints: checked.constraints.clone(),
         restoration_objective: checked.evaluation.restoration_objective,
         needs_restoration: needs_restoration(spec, &checked.evaluation),
+        objective_terms: objective_terms(spec, &checked.evaluation),
+    }
+}
+
+/// Each condition's objective (ζ_P, in the study's order): stored with the design
+/// and shown side by side; the terms a worst-case objective's bound formulation
+/// fits (`Problem::objective_terms`). Empty for a one-condition study.
+pub fn objective_terms(spec: &StudySpec, e: &Evaluation) -> Vec<f64> {
+    if spec.has_conditions() {
+        e.condition_objectives.iter().map(|c| c.value).collect()
+    } else {
+        Vec::new()
     }
 }
 
@@ -233,19 +265,11 @@ pub fn outcome(spec: &StudySpec, checked: &Checked) -> Outcome {
 /// which is what the restoration phase cures. The built-in analysis says so itself
 /// with a boolean `needs_restoration` in its diagnostics (an external one may use
 /// `no_inflexion`); otherwise T_F at the no-inflexion value decides.
+///
+/// A study with `[[conditions]]`: its combined evaluation carries the flag, set when
+/// any condition needs restoration (`rotor_api::conditions::combine`).
 pub fn needs_restoration(spec: &StudySpec, e: &Evaluation) -> bool {
-    for key in ["needs_restoration", "no_inflexion"] {
-        if let Some(b) = e.diagnostics.get(key).and_then(|v| v.as_bool()) {
-            return b;
-        }
-    }
-    if matches!(spec.analysis, AnalysisChoice::External(_)) || !spec.constraints.cyclic_response {
-        return false;
-    }
-    let c = &spec.constraints;
-    let at_no_inflexion = c.t_f_no_inflexion_s / c.t_f_limit_s - 1.0;
-    e.constraint("t_f")
-        .is_some_and(|g| g >= at_no_inflexion - 1e-12)
+    rotor_api::conditions::needs_restoration(spec, e)
 }
 
 /// The wire phase of a design from its optimizer origin (`sweep` for every design

@@ -123,6 +123,7 @@ mod tests {
                     constraints: vec![-1.0; g],
                     restoration_objective: None,
                     needs_restoration: false,
+                    objective_terms: Vec::new(),
                 }
             };
         }

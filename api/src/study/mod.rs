@@ -3,6 +3,7 @@
 
 mod aircraft;
 mod check;
+mod conditions;
 mod constraints;
 mod numerics;
 mod optimizer;
@@ -17,6 +18,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 pub use aircraft::{AircraftSpec, FlightSpec, FuselageSpec, MAX_POLYNOMIAL_COEFFICIENTS, TailSpec};
+pub use conditions::{CONSTRAINT_FAMILIES, ConditionSpec, MAX_CONDITIONS, ObjectiveSpec};
 pub use constraints::{
     AnalysisChoice, ConstraintsSpec, ExternalAnalysis, LinearConstraint, TfMethod,
 };
@@ -54,8 +56,18 @@ pub struct StudySpec {
     pub rotor: RotorSpec,
     /// The aircraft.
     pub aircraft: AircraftSpec,
-    /// The flight condition.
-    pub flight: FlightSpec,
+    /// The flight condition, when the study has one (`[flight]`); otherwise the
+    /// study lists its `conditions`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flight: Option<FlightSpec>,
+    /// Several named flight conditions (`[[conditions]]`) instead of `[flight]`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[cfg_attr(feature = "schema", schema(required = false))]
+    pub conditions: Vec<ConditionSpec>,
+    /// What a study with `conditions` minimizes (default: the worst case); not
+    /// given with `[flight]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub objective: Option<ObjectiveSpec>,
     /// The design variables D_1..D_N, in this order everywhere.
     #[cfg_attr(feature = "schema", schema(required = false))]
     pub design_variables: Vec<DesignVariable>,
@@ -87,7 +99,12 @@ pub(crate) struct RawStudySpec {
     description: Option<String>,
     rotor: RotorSpec,
     aircraft: AircraftSpec,
-    flight: FlightSpec,
+    #[serde(default)]
+    flight: Option<FlightSpec>,
+    #[serde(default)]
+    conditions: Vec<ConditionSpec>,
+    #[serde(default)]
+    objective: Option<ObjectiveSpec>,
     #[serde(default)]
     design_variables: Vec<DesignVariable>,
     #[serde(default)]
@@ -112,6 +129,8 @@ impl TryFrom<RawStudySpec> for StudySpec {
             rotor: r.rotor,
             aircraft: r.aircraft,
             flight: r.flight,
+            conditions: r.conditions,
+            objective: r.objective,
             design_variables: r.design_variables,
             constraints: r.constraints,
             analysis: r.analysis,
@@ -170,7 +189,7 @@ impl StudySpec {
         }
         self.rotor.check("rotor")?;
         self.aircraft.check("aircraft")?;
-        self.flight.check("flight")?;
+        self.check_conditions()?;
         self.analysis.check("analysis")?;
         variables::check_all(
             &self.design_variables,
@@ -219,7 +238,28 @@ impl StudySpec {
     /// built-in: `zeta_1`..`zeta_m` (Eq. 5, m = `numerics.modes`), `root_flap_bending`
     /// (Eq. 6), `root_torsion` (Eq. 7), `t_f` (Eq. 8), each only if enabled;
     /// external: `g_1`..`g_n`. Linear constraints are the optimizer's, not listed.
+    /// With `conditions`: each condition's names as `name@condition`, condition by
+    /// condition in the study's order.
     pub fn behaviour_constraint_names(&self) -> Vec<String> {
+        if self.has_conditions() {
+            return (0..self.conditions.len())
+                .filter_map(|i| {
+                    let one = self.at_condition(i)?;
+                    let at = &self.conditions[i].name;
+                    Some(
+                        one.condition_constraint_names()
+                            .into_iter()
+                            .map(move |n| format!("{n}@{at}")),
+                    )
+                })
+                .flatten()
+                .collect();
+        }
+        self.condition_constraint_names()
+    }
+
+    /// The names of one condition's constraints (a `[flight]` study's).
+    fn condition_constraint_names(&self) -> Vec<String> {
         match &self.analysis {
             AnalysisChoice::External(e) => (1..=e.constraints).map(|k| format!("g_{k}")).collect(),
             AnalysisChoice::Builtin => {

@@ -4,9 +4,10 @@
 //!
 //! The shape is the stage's own output type ([`TrimStageOutput`],
 //! [`StabilityStageOutput`], [`PerturbStageOutput`]), the one the next stage decodes, so the check and the
-//! consumer can never disagree. An evaluation (the `assemble` and `external`
-//! stages' output) is checked by the coordinator against the study itself (its
-//! constraint names), not here.
+//! consumer can never disagree. An evaluation (the `assemble`, `external` and
+//! `combine` stages' output) must decode as one here; the design's evaluation is
+//! checked by the coordinator against the study itself (its constraint names), a
+//! condition's by the `combine` stage.
 
 use rotor_api::Stage;
 
@@ -27,7 +28,11 @@ pub fn check_stage_output(stage: Stage, output: &serde_json::Value) -> Result<()
             }
             Ok(())
         }
-        Stage::Assemble | Stage::External => Ok(()),
+        // An evaluation: its shape here; the last job's is checked against the
+        // study's constraint names by the coordinator, a condition's by `combine`.
+        Stage::Assemble | Stage::External | Stage::Combine => {
+            decode::<rotor_api::Evaluation>(output).map(|_| ())
+        }
     }
 }
 

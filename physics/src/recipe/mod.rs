@@ -127,6 +127,16 @@ pub fn run_stage_with(
         .map_err(SetupError::Parameter)?;
     match input.stage {
         Stage::External => Err(RecipeError::NotBuiltin(input.stage)),
+        Stage::Combine => {
+            let evaluations = input
+                .parents
+                .iter()
+                .map(|p| from_json("condition evaluation", p))
+                .collect::<Result<Vec<Evaluation>, _>>()?;
+            let combined = rotor_api::conditions::combine(&study, &evaluations)
+                .map_err(|e| bad(e.to_string()))?;
+            to_json("evaluation", &combined)
+        }
         Stage::Trim => {
             if !input.parents.is_empty() {
                 return Err(bad(format!(
@@ -187,10 +197,30 @@ pub fn run_stage_with(
 /// The complete evaluation of one design (variables by name; missing ones at
 /// their baseline) in this process: the same stage functions and the same JSON
 /// hand-offs as the distributed job graph, one model set-up for all stages.
+///
+/// A study with `[[conditions]]`: each condition's evaluation on its own study
+/// (`StudySpec::at_condition`), then `combine`, through JSON as the job graph does.
 pub fn evaluate(
     spec: &StudySpec,
     variables: &BTreeMap<String, f64>,
 ) -> Result<Evaluation, RecipeError> {
+    if spec.has_conditions() {
+        let evaluations = (0..spec.conditions.len())
+            .filter_map(|i| spec.at_condition(i))
+            .map(|one| {
+                let e = to_json("evaluation", &evaluate(&one, variables)?)?;
+                from_json("condition evaluation", &e)
+            })
+            .collect::<Result<Vec<Evaluation>, RecipeError>>()?;
+        let combined = rotor_api::conditions::combine(spec, &evaluations).map_err(|e| {
+            RecipeError::BadInput {
+                stage: Stage::Combine,
+                reason: e.to_string(),
+            }
+        })?;
+        let json = to_json("evaluation", &combined)?;
+        return from_json("evaluation", &json);
+    }
     let ctx = DesignContext::new(spec, variables)?;
     let trim_json = to_json("trim stage output", &trim_stage(&ctx)?)?;
     let trim: TrimStageOutput = from_json("trim stage output", &trim_json)?;

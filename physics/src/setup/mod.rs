@@ -35,6 +35,13 @@ pub enum SetupError {
         lower: f64,
         upper: f64,
     },
+    /// The study lists several flight conditions; one analysis runs on one of them
+    /// (`StudySpec::at_condition`).
+    #[error(
+        "the study lists its flight conditions ({names}); this analysis needs one: choose it \
+         (`--condition NAME`), or evaluate the design at all of them"
+    )]
+    SeveralConditions { names: String },
     /// The structural model rejected the blade (tuning failed, bad properties).
     #[error("blade: {0}")]
     Blade(#[from] crate::blade::BladeError),

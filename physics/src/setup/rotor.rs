@@ -37,6 +37,9 @@ pub fn rotor_params(spec: &StudySpec) -> RotorParams {
 /// S_t a_t/(σ a A) (`docs/physics.md` §12: our reading of the paper's "area
 /// 0.05σa"), so the tail's own lift slope a_t is inside it; a tail given by `area`
 /// (S_t/A) uses `tail.lift_slope`.
+///
+/// A study with `[[conditions]]` is analysed one condition at a time
+/// (`StudySpec::at_condition`); [`rotor_setup`] refuses it, and here its μ is NaN.
 pub fn aircraft_params(spec: &StudySpec) -> AircraftParams {
     let a = &spec.aircraft;
     let poly =
@@ -50,7 +53,7 @@ pub fn aircraft_params(spec: &StudySpec) -> AircraftParams {
             pitch_moment: poly(&f.pitch_moment),
         });
     AircraftParams {
-        advance_ratio: spec.flight.advance_ratio,
+        advance_ratio: spec.flight.as_ref().map_or(f64::NAN, |f| f.advance_ratio),
         weight_coefficient: a.weight_coefficient,
         cg_ahead_of_mast: a.cg_ahead_of_mast,
         cg_below_hub: a.cg_below_hub,
@@ -80,6 +83,16 @@ pub fn numerics(spec: &StudySpec) -> Numerics {
 
 /// The rotor model of the study's design `values`.
 pub fn rotor_setup(spec: &StudySpec, values: &DesignValues) -> Result<RotorSetup, SetupError> {
+    if spec.flight.is_none() {
+        return Err(SetupError::SeveralConditions {
+            names: spec
+                .conditions
+                .iter()
+                .map(|c| c.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+        });
+    }
     let blade = designed_blade(spec, values)?;
     let numerics = numerics(spec);
     let model = RotorModel::from_properties(

@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use rotor_api::StudySpec;
+use rotor_api::{Evaluation, StudySpec};
 use rotor_physics::recipe::{Diagnostics, evaluate};
 use rotor_physics::setup::design_values;
 use serde::Serialize;
@@ -13,6 +13,7 @@ use super::{BLESS_COMMAND, Case, Comparison, Golden, relative_to_repo};
 fn object_fields(
     values: &mut BTreeMap<String, f64>,
     prefix: &str,
+    at: &str,
     value: &impl Serialize,
 ) -> Result<(), String> {
     let json = serde_json::to_value(value).map_err(|e| format!("{prefix}: {e}"))?;
@@ -23,23 +24,22 @@ fn object_fields(
         let x = v
             .as_f64()
             .ok_or_else(|| format!("{prefix}.{k}: {v} is not a number"))?;
-        values.insert(format!("{prefix}.{k}"), x);
+        values.insert(format!("{prefix}.{k}{at}"), x);
     }
     Ok(())
 }
 
-/// Evaluates the baseline design of the study file and curates its results.
-pub(crate) fn curate(case: &Case) -> Result<Golden, String> {
-    let text = std::fs::read_to_string(&case.study).map_err(|e| e.to_string())?;
-    let spec = StudySpec::from_toml_str(&text).map_err(|e| e.to_string())?;
-    // As `rotor-worker evaluate STUDY.toml` without `--set`.
-    let design = design_values(&spec, &BTreeMap::new()).map_err(|e| e.to_string())?;
-    let e = evaluate(&spec, &design).map_err(|e| e.to_string())?;
-    let d = Diagnostics::of(&e).map_err(|e| e.to_string())?;
+/// One (one-condition) evaluation's results into `v` and `l`, each key followed by
+/// `at` (`""`, or `@condition` for a condition of a multi-condition study).
+fn curate_evaluation(
+    e: &Evaluation,
+    at: &str,
+    v: &mut BTreeMap<String, f64>,
+    l: &mut BTreeMap<String, String>,
+) -> Result<(), String> {
+    let d = Diagnostics::of(e).map_err(|e| e.to_string())?;
 
-    let mut v = BTreeMap::new();
-    let mut l = BTreeMap::new();
-    let mut put = |k: &str, x: f64| v.insert(k.to_string(), x);
+    let mut put = |k: &str, x: f64| v.insert(format!("{k}{at}"), x);
 
     let t = &d.trim;
     put("trim.theta_0_deg", t.theta_0_deg);
@@ -59,7 +59,7 @@ pub(crate) fn curate(case: &Case) -> Result<Golden, String> {
             put(&format!("flight.{name}_root_{}_im_rad_s", i + 1), r.im);
         }
         l.insert(
-            format!("flight.{name}"),
+            format!("flight.{name}{at}"),
             if pair.oscillatory {
                 "oscillatory pair"
             } else {
@@ -88,7 +88,7 @@ pub(crate) fn curate(case: &Case) -> Result<Golden, String> {
         ("full_response", &f.full_response),
     ] {
         l.insert(
-            format!("flight.{name}_inflexion"),
+            format!("flight.{name}_inflexion{at}"),
             match r.first_zero_crossing_s {
                 Some(_) => "inflexion",
                 None => "no inflexion",
@@ -101,7 +101,7 @@ pub(crate) fn curate(case: &Case) -> Result<Golden, String> {
         put(&format!("exponents.{}.real_per_rev", k + 1), x.real_per_rev);
         put(&format!("exponents.{}.imag_per_rev", k + 1), x.imag_per_rev);
         l.insert(
-            format!("exponents.{}", k + 1),
+            format!("exponents.{}{at}", k + 1),
             format!("{:?} {}", x.kind, x.ordinal).to_lowercase(),
         );
     }
@@ -111,18 +111,45 @@ pub(crate) fn curate(case: &Case) -> Result<Golden, String> {
             m.frequency_per_rev,
         );
         l.insert(
-            format!("blade_frequencies.{}", k + 1),
+            format!("blade_frequencies.{}{at}", k + 1),
             format!("{:?} {}", m.kind, m.ordinal).to_lowercase(),
         );
     }
     for c in &e.constraints {
         put(&format!("constraints.{}", c.name), c.value);
     }
-    object_fields(&mut v, "derivatives_si", &f.derivatives)?;
-    object_fields(&mut v, "derivatives_paper", &f.derivatives_paper)?;
-    object_fields(&mut v, "root_loads", &d.root_loads.design)?;
-    l.insert("feasible".into(), e.feasible.to_string());
-    l.insert("needs_restoration".into(), d.needs_restoration.to_string());
+    object_fields(v, "derivatives_si", at, &f.derivatives)?;
+    object_fields(v, "derivatives_paper", at, &f.derivatives_paper)?;
+    object_fields(v, "root_loads", at, &d.root_loads.design)?;
+    l.insert(format!("feasible{at}"), e.feasible.to_string());
+    l.insert(
+        format!("needs_restoration{at}"),
+        d.needs_restoration.to_string(),
+    );
+
+    Ok(())
+}
+
+/// Evaluates the baseline design of the study file and curates its results.
+pub(crate) fn curate(case: &Case) -> Result<Golden, String> {
+    let text = std::fs::read_to_string(&case.study).map_err(|e| e.to_string())?;
+    let spec = StudySpec::from_toml_str(&text).map_err(|e| e.to_string())?;
+    // As `rotor-worker evaluate STUDY.toml` without `--set`.
+    let design = design_values(&spec, &BTreeMap::new()).map_err(|e| e.to_string())?;
+    let e = evaluate(&spec, &design).map_err(|e| e.to_string())?;
+    let mut v = BTreeMap::new();
+    let mut l = BTreeMap::new();
+    if spec.has_conditions() {
+        // Each condition's results, keyed `family.name@condition`.
+        for (i, c) in spec.conditions.iter().enumerate() {
+            let at = format!("@{}", c.name);
+            let one = rotor_api::conditions::condition_evaluation(&spec, &e, i)
+                .ok_or_else(|| format!("no evaluation of condition {}", c.name))?;
+            curate_evaluation(&one, &at, &mut v, &mut l)?;
+        }
+    } else {
+        curate_evaluation(&e, "", &mut v, &mut l)?;
+    }
 
     if let Some((k, x)) = v.iter().find(|(_, x)| !x.is_finite()) {
         return Err(format!("{k} is {x}"));

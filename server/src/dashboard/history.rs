@@ -28,52 +28,77 @@ fn point(view: rotor_api::views::DesignView, evaluation: Option<&str>) -> Histor
                 value: *v,
             })
     });
-    let diagnostics = evaluation
-        .and_then(|e| serde_json::from_str::<serde_json::Value>(e).ok())
-        .map(|e| Diagnostics::read(&e["diagnostics"]))
-        .unwrap_or_default();
-    let exponents = diagnostics
-        .stability
-        .iter()
-        .flat_map(|s| &s.exponents)
-        .map(|e| NamedValue {
-            name: format!("{} {}", e.kind, e.ordinal),
-            value: e.real_per_rev,
-        })
-        .collect();
-    let root_load_ratios = diagnostics
-        .root_loads
-        .iter()
-        .flat_map(|r| {
-            [
-                ("M_yR/M_yRB", r.flap_bending_ratio),
-                ("M_xR/M_xRB", r.torsion_ratio),
-            ]
-        })
-        .map(|(n, v)| NamedValue {
-            name: n.into(),
-            value: v,
-        })
-        .collect();
-    let poles = diagnostics
-        .flight
-        .iter()
-        .flat_map(|f| {
-            let m = &f.modes;
-            [("phugoid", &m.phugoid), ("short_period", &m.short_period)]
-        })
-        .flat_map(|(mode, m)| {
-            m.roots.iter().map(move |r| Pole {
-                mode: mode.into(),
-                re: r.re,
-                im: r.im,
-            })
-        })
-        .collect();
+    let evaluation = evaluation.and_then(|e| serde_json::from_str::<serde_json::Value>(e).ok());
+    // One condition's diagnostics, or with several flight conditions each
+    // condition's, its series named `…@condition` (side by side in the charts).
+    let sections: Vec<(String, Diagnostics)> = match &evaluation {
+        Some(e) => match e["diagnostics"]["conditions"].as_array() {
+            Some(conditions) => conditions
+                .iter()
+                .map(|c| {
+                    let at = c["name"].as_str().unwrap_or("?");
+                    (format!("@{at}"), Diagnostics::read(&c["diagnostics"]))
+                })
+                .collect(),
+            None => vec![(String::new(), Diagnostics::read(&e["diagnostics"]))],
+        },
+        None => Vec::new(),
+    };
+    let mut exponents = Vec::new();
+    let mut root_load_ratios = Vec::new();
+    let mut poles = Vec::new();
+    let mut t_f_s: Option<f64> = None;
+    for (at, diagnostics) in &sections {
+        exponents.extend(
+            diagnostics
+                .stability
+                .iter()
+                .flat_map(|s| &s.exponents)
+                .map(|e| NamedValue {
+                    name: format!("{} {}{at}", e.kind, e.ordinal),
+                    value: e.real_per_rev,
+                }),
+        );
+        root_load_ratios.extend(
+            diagnostics
+                .root_loads
+                .iter()
+                .flat_map(|r| {
+                    [
+                        ("M_yR/M_yRB", r.flap_bending_ratio),
+                        ("M_xR/M_xRB", r.torsion_ratio),
+                    ]
+                })
+                .map(|(n, v)| NamedValue {
+                    name: format!("{n}{at}"),
+                    value: v,
+                }),
+        );
+        poles.extend(
+            diagnostics
+                .flight
+                .iter()
+                .flat_map(|f| {
+                    let m = &f.modes;
+                    [("phugoid", &m.phugoid), ("short_period", &m.short_period)]
+                })
+                .flat_map(|(mode, m)| {
+                    m.roots.iter().map(move |r| Pole {
+                        mode: format!("{mode}{at}"),
+                        re: r.re,
+                        im: r.im,
+                    })
+                }),
+        );
+        // The longest T_F over the conditions: the one the constraint fears.
+        if let Some(t) = diagnostics.t_f_s {
+            t_f_s = Some(t_f_s.map_or(t, |m| m.max(t)));
+        }
+    }
     HistoryPoint {
         design: view,
         max_constraint,
-        t_f_s: diagnostics.t_f_s,
+        t_f_s,
         exponents,
         root_load_ratios,
         poles,

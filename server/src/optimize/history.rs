@@ -71,6 +71,10 @@ pub enum Outcome {
         /// the load factor has no inflexion point, T_F set to 5 s).
         #[serde(default)]
         needs_restoration: bool,
+        /// The terms whose largest the objective is (`Problem::objective_terms`
+        /// of them; condition i's ζ_P), empty for a plain objective.
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        objective_terms: Vec<f64>,
     },
     /// The analysis failed; the design is infeasible and excluded from every fit.
     Failed {

@@ -20,6 +20,7 @@
 //! comparison with COBYLA are in `optimize/README.md`.
 
 pub mod approx;
+mod bound;
 mod bounds;
 pub mod direction;
 mod driver;

@@ -320,6 +320,12 @@ pub struct Problem {
     /// Funnel option.
     #[serde(default)]
     pub funnel: Funnel,
+    /// 0: minimize the objective. n ≥ 1: the objective is the largest of the n
+    /// `Outcome::Ok::objective_terms` (a worst case over flight conditions), and
+    /// the subproblem minimizes the largest of their approximations in the bound
+    /// formulation (`bound.rs`).
+    #[serde(default)]
+    pub objective_terms: usize,
 }
 
 fn default_feasibility_tolerance() -> f64 {
@@ -340,6 +346,7 @@ impl Problem {
             stop: StopRules::default(),
             feasibility_tolerance: 1e-6,
             funnel: Funnel::Off,
+            objective_terms: 0,
         }
     }
 

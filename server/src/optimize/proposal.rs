@@ -96,6 +96,8 @@ pub enum FunctionId {
     Constraint(u32),
     /// The restoration objective.
     Restoration,
+    /// Term i of a worst-case objective (condition i's ζ_P).
+    ObjectiveTerm(u32),
 }
 
 /// One fitted pseudo-Taylor approximation and its quality.

@@ -5,6 +5,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::approx::{Approximation, FitQuality, Fitter};
+use super::bound::BoundNlp;
 use super::bounds::{subproblem_box, to_scaled, to_user};
 use super::error::StepError;
 use super::feasible_directions::{Solution, SolveError, minimize};
@@ -185,6 +186,7 @@ pub fn solve(
     let values = |pick: &dyn Fn(&Outcome) -> f64| -> Vec<f64> {
         used.iter().map(|e| pick(&e.outcome)).collect()
     };
+    let mut terms = Vec::new();
     let (objective, constraints, margins) = match goal {
         Goal::Main => {
             let f = values(&|o| {
@@ -230,6 +232,32 @@ pub fn solve(
                 });
                 cons.push(ga);
             }
+            // The worst case of several terms: each term fitted, for the bound
+            // formulation (`bound.rs`).
+            for i in 0..problem.objective_terms {
+                let t = values(&|o| {
+                    if let Outcome::Ok {
+                        objective_terms, ..
+                    } = o
+                    {
+                        objective_terms.get(i).copied().unwrap_or(0.0)
+                    } else {
+                        0.0
+                    }
+                });
+                let Some((ta, tq, order)) =
+                    fit_best(&fitters, &t, pos, problem.approximation.order_by_loo)
+                else {
+                    return Ok(None);
+                };
+                reports.push(report_of(
+                    FunctionId::ObjectiveTerm(i as u32),
+                    order,
+                    used.len(),
+                    tq,
+                ));
+                terms.push(ta);
+            }
             (fa, cons, margins)
         }
         Goal::Restoration => {
@@ -261,7 +289,41 @@ pub fn solve(
         margins,
     };
     let x0 = side.project(&points[pos]);
-    let (solution, converged) = match minimize(&nlp, &x0, &side, &problem.conmin) {
+    let solved = if terms.is_empty() {
+        minimize(&nlp, &x0, &side, &problem.conmin)
+    } else {
+        let scale = BoundNlp::scale_for(&terms, &x0);
+        let bound = BoundNlp {
+            inner: &nlp,
+            terms,
+            scale,
+        };
+        // Back to x, the objective the worst term S τ.
+        let strip = |mut s: Solution| {
+            s.objective = scale * s.x[s.x.len() - 1];
+            s.x = BoundNlp::design(&s.x);
+            s
+        };
+        match minimize(
+            &bound,
+            &bound.start(&x0),
+            &BoundNlp::side(&side),
+            &problem.conmin,
+        ) {
+            Ok(s) => Ok(strip(s)),
+            Err(SolveError::NotConverged {
+                iterations,
+                residual,
+                last,
+            }) => Err(SolveError::NotConverged {
+                iterations,
+                residual,
+                last: Box::new(strip(*last)),
+            }),
+            Err(e) => Err(e),
+        }
+    };
+    let (solution, converged) = match solved {
         Ok(s) => (s, true),
         Err(SolveError::NotConverged { last, .. }) => (*last, false),
         Err(e) => return Err(StepError::Subproblem(e.to_string())),

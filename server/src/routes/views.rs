@@ -46,6 +46,14 @@ pub fn design_view(spec: &StudySpec, d: &DesignRow) -> Result<DesignView, serde_
             .transpose()?
             .unwrap_or_default(),
         objective: d.objective,
+        condition_objectives: match &d.objective_terms {
+            Some(t) => {
+                let z: Vec<f64> = serde_json::from_str(t)?;
+                let names: Vec<String> = spec.conditions.iter().map(|c| c.name.clone()).collect();
+                Some(named(&names, &z))
+            }
+            None => None,
+        },
         constraints,
         feasible: d.feasible,
         failure: d.failure.clone(),

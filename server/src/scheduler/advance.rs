@@ -275,6 +275,7 @@ impl Scheduler {
                 node: n as i64,
                 kind,
                 stage: node.stage,
+                condition: node.condition,
                 parents: node.parents.iter().map(|&p| p as i64).collect(),
                 is_last: n == last,
                 attempts: 0,

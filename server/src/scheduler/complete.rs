@@ -356,6 +356,12 @@ impl Scheduler {
                     let evaluation = serde_json::to_string(&checked.evaluation)?;
                     let needs_restoration =
                         study_problem::needs_restoration(&st.spec, &checked.evaluation);
+                    let terms = study_problem::objective_terms(&st.spec, &checked.evaluation);
+                    let terms_json = if terms.is_empty() {
+                        None
+                    } else {
+                        Some(serde_json::to_string(&terms)?)
+                    };
                     let stored = designs::EvaluatedDesign {
                         evaluation: &evaluation,
                         constraints: &constraints,
@@ -363,6 +369,7 @@ impl Scheduler {
                         objective: checked.evaluation.objective,
                         restoration_objective: checked.evaluation.restoration_objective,
                         needs_restoration,
+                        objective_terms: terms_json.as_deref(),
                     };
                     if designs::set_evaluated(tx, &job.study, idx, &stored, now).await?
                         && let Some(e) = st.history.get_mut(idx as usize)
@@ -373,6 +380,10 @@ impl Scheduler {
                             constraints: serde_json::from_str(&constraints)?,
                             restoration_objective: checked.evaluation.restoration_objective,
                             needs_restoration,
+                            objective_terms: match &terms_json {
+                                Some(t) => serde_json::from_str(t)?,
+                                None => Vec::new(),
+                            },
                         };
                     }
                     tracing::info!(

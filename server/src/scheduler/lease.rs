@@ -202,7 +202,13 @@ impl Scheduler {
         };
         // The study of one design: a sweep's table of designs is not sent (the
         // design carries its own parameters), so workers do not re-validate it.
-        let mut study = (*spec).clone();
+        let mut study = match job.condition {
+            // A condition's job runs on that condition's one-condition study.
+            Some(i) => spec.at_condition(i as usize).ok_or_else(|| {
+                SchedError::Internal(format!("job {} names condition {i}", job.id))
+            })?,
+            None => (*spec).clone(),
+        };
         study.sweep = None;
         let input = JobInput {
             study,

@@ -49,6 +49,9 @@ pub(crate) struct LiveJob {
     pub node: i64,
     pub kind: JobKind,
     pub stage: Stage,
+    /// The flight condition whose one-condition study the job runs on
+    /// (`StageNode::condition`); `None` for a `[flight]` study and `combine`.
+    pub condition: Option<u32>,
     /// Node positions of the parents.
     pub parents: Vec<i64>,
     pub is_last: bool,
@@ -372,6 +375,7 @@ mod tests {
                 JobKind::Perturb
             },
             stage: Stage::Trim,
+            condition: None,
             parents,
             is_last: false,
             attempts: 0,

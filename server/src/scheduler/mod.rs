@@ -299,6 +299,7 @@ impl Scheduler {
                 continue;
             };
             let all = jobs::of_design(&mut tx, &study, idx).await?;
+            let graph = rotor_api::job_graph(&spec);
             let study: Arc<str> = Arc::from(study.as_str());
             let mut live_jobs = Vec::new();
             for j in &all {
@@ -315,6 +316,7 @@ impl Scheduler {
                     node: j.node,
                     kind: j.kind,
                     stage: serde_json::from_str(&j.stage)?,
+                    condition: graph.get(j.node as usize).and_then(|n| n.condition),
                     parents: ps,
                     is_last: j.is_last,
                     attempts: j.attempts.max(0),

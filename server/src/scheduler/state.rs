@@ -80,6 +80,10 @@ pub(crate) fn stored_outcome(d: &designs::HistoryRow) -> Result<Outcome, SchedEr
             constraints: serde_json::from_str(d.constraints.as_deref().unwrap_or("[]"))?,
             restoration_objective: d.restoration_objective,
             needs_restoration: d.needs_restoration.unwrap_or(false),
+            objective_terms: match &d.objective_terms {
+                Some(t) => serde_json::from_str(t)?,
+                None => Vec::new(),
+            },
         }),
         DesignState::Failed => Ok(Outcome::Failed {
             reason: d.failure.clone().unwrap_or_default(),

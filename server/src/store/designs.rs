@@ -27,6 +27,9 @@ pub struct DesignRow {
     pub finished_ms: Option<i64>,
     /// A sweep design's study-file parameters, JSON object by path (NULL: none).
     pub parameters: Option<String>,
+    /// A multi-condition design's ζ_P at each condition, JSON array in the study's
+    /// order (NULL: a one-condition study).
+    pub objective_terms: Option<String>,
 }
 
 /// What the optimizer needs of a design, without the large documents.
@@ -42,13 +45,15 @@ pub struct HistoryRow {
     pub restoration_objective: Option<f64>,
     pub needs_restoration: Option<bool>,
     pub failure: Option<String>,
+    /// A multi-condition design's ζ_P at each condition, JSON array (NULL: none).
+    pub objective_terms: Option<String>,
 }
 
 /// A study's designs as the optimizer sees them, by index.
 pub async fn history(c: &mut Conn, study_id: &str) -> Result<Vec<HistoryRow>, StoreError> {
     sqlx::query_as::<_, HistoryRow>(
         "SELECT idx, state, variables, origin, objective, constraints, restoration_objective, \
-         needs_restoration, failure FROM designs WHERE study_id = ?1 ORDER BY idx",
+         needs_restoration, failure, objective_terms FROM designs WHERE study_id = ?1 ORDER BY idx",
     )
     .bind(study_id)
     .fetch_all(c)
@@ -96,8 +101,8 @@ pub async fn insert(
 pub async fn list(c: &mut Conn, study_id: &str) -> Result<Vec<DesignRow>, StoreError> {
     sqlx::query_as::<_, DesignRow>(
         "SELECT study_id, idx, variables, origin, phase, step_seq, report, state, evaluation, \
-         constraints, feasible, objective, failure, created_ms, finished_ms, parameters \
-         FROM designs WHERE study_id = ?1 ORDER BY idx",
+         constraints, feasible, objective, failure, created_ms, finished_ms, parameters, \
+         objective_terms FROM designs WHERE study_id = ?1 ORDER BY idx",
     )
     .bind(study_id)
     .fetch_all(c)
@@ -108,8 +113,8 @@ pub async fn list(c: &mut Conn, study_id: &str) -> Result<Vec<DesignRow>, StoreE
 pub async fn get(c: &mut Conn, study_id: &str, idx: i64) -> Result<Option<DesignRow>, StoreError> {
     sqlx::query_as::<_, DesignRow>(
         "SELECT study_id, idx, variables, origin, phase, step_seq, report, state, evaluation, \
-         constraints, feasible, objective, failure, created_ms, finished_ms, parameters \
-         FROM designs WHERE study_id = ?1 AND idx = ?2",
+         constraints, feasible, objective, failure, created_ms, finished_ms, parameters, \
+         objective_terms FROM designs WHERE study_id = ?1 AND idx = ?2",
     )
     .bind(study_id)
     .bind(idx)
@@ -127,6 +132,9 @@ pub struct EvaluatedDesign<'a> {
     pub objective: f64,
     pub restoration_objective: Option<f64>,
     pub needs_restoration: bool,
+    /// A multi-condition design's ζ_P at each condition, JSON array; `None` for a
+    /// one-condition study.
+    pub objective_terms: Option<&'a str>,
 }
 
 /// Stores a design's evaluation (if still pending). Returns whether it was stored.
@@ -140,7 +148,7 @@ pub async fn set_evaluated(
     let r = sqlx::query(
         "UPDATE designs SET state = 'evaluated', evaluation = ?3, constraints = ?4, \
          feasible = ?5, objective = ?6, finished_ms = ?7, restoration_objective = ?8, \
-         needs_restoration = ?9 WHERE study_id = ?1 AND idx = ?2 AND state = 'pending'",
+         needs_restoration = ?9, objective_terms = ?10 WHERE study_id = ?1 AND idx = ?2 AND state = 'pending'",
     )
     .bind(study_id)
     .bind(idx)
@@ -151,6 +159,7 @@ pub async fn set_evaluated(
     .bind(now_ms)
     .bind(e.restoration_objective)
     .bind(e.needs_restoration)
+    .bind(e.objective_terms)
     .execute(c)
     .await?;
     Ok(r.rows_affected() == 1)
@@ -205,8 +214,8 @@ pub async fn counts(c: &mut Conn, study_id: &str) -> Result<Vec<(DesignState, i6
 pub async fn best_feasible(c: &mut Conn, study_id: &str) -> Result<Option<DesignRow>, StoreError> {
     sqlx::query_as::<_, DesignRow>(
         "SELECT study_id, idx, variables, origin, phase, step_seq, report, state, evaluation, \
-         constraints, feasible, objective, failure, created_ms, finished_ms, parameters \
-         FROM designs WHERE study_id = ?1 AND state = 'evaluated' AND feasible = 1 \
+         constraints, feasible, objective, failure, created_ms, finished_ms, parameters, \
+         objective_terms FROM designs WHERE study_id = ?1 AND state = 'evaluated' AND feasible = 1 \
          ORDER BY objective, idx LIMIT 1",
     )
     .bind(study_id)

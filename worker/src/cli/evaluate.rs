@@ -37,20 +37,56 @@ fn inflexion(name: &str, r: &InflexionResult) -> String {
 
 /// Evaluates the design and prints the derivatives, both eigen pairs, T_F both
 /// ways, root loads, exponents, objective, constraints and feasibility.
+///
+/// A study with several flight conditions: each condition's report, then the
+/// objective over them and every constraint `name@condition`.
 pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
     let (spec, values) = args.load()?;
     let e = evaluate(&spec, &values)?;
     if args.json {
         return print_json(&e);
     }
-    let d = Diagnostics::of(&e)?;
-    let f = &d.flight;
-    let mut t = format!(
-        "{}  ({}), μ = {}\n",
-        spec.name,
-        args.study.display(),
-        d.advance_ratio
+    if !spec.has_conditions() {
+        let title = format!("{}  ({})", spec.name, args.study.display());
+        return print_text(&condition_text(
+            &title,
+            &e,
+            spec.optimizer.feasibility_tolerance,
+        )?);
+    }
+    let mut t = String::new();
+    let tol = spec.optimizer.feasibility_tolerance;
+    for (i, c) in spec.conditions.iter().enumerate() {
+        let one = rotor_api::conditions::condition_evaluation(&spec, &e, i)
+            .ok_or_else(|| anyhow::anyhow!("no evaluation of condition {}", c.name))?;
+        let title = format!("{} at {}  ({})", spec.name, c.name, args.study.display());
+        t += &condition_text(&title, &one, tol)?;
+        t += "\n";
+    }
+    let kind = spec
+        .objective_over_conditions()
+        .map_or("", |o| o.kind_name());
+    let _ = writeln!(
+        t,
+        "Over the conditions ({kind}): objective {:.6} 1/s",
+        e.objective
     );
+    for o in &e.condition_objectives {
+        let _ = writeln!(t, "  ζ_P at {:<10} {:>12.6} 1/s", o.name, o.value);
+    }
+    let _ = writeln!(
+        t,
+        "Feasible at every condition: {}",
+        if e.feasible { "yes" } else { "no" }
+    );
+    print_text(&t)
+}
+
+/// The report of one condition's evaluation.
+fn condition_text(title: &str, e: &rotor_api::Evaluation, tol: f64) -> anyhow::Result<String> {
+    let d = Diagnostics::of(e)?;
+    let f = &d.flight;
+    let mut t = format!("{title}, μ = {}\n", d.advance_ratio);
     for (name, v) in &d.values {
         let _ = writeln!(t, "  {name} = {v}");
     }
@@ -114,11 +150,7 @@ pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
     }
     t += "Constraints g ≤ 0\n";
     for c in &e.constraints {
-        let flag = if c.value > spec.optimizer.feasibility_tolerance {
-            "  VIOLATED"
-        } else {
-            ""
-        };
+        let flag = if c.value > tol { "  VIOLATED" } else { "" };
         let _ = writeln!(t, "  {:<18} {:>12.6}{flag}", c.name, c.value);
     }
     let _ = writeln!(
@@ -131,5 +163,5 @@ pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
             ""
         }
     );
-    print_text(&t)
+    Ok(t)
 }

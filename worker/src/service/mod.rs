@@ -212,6 +212,7 @@ fn lease_loop(
         JobKind::Stability,
         JobKind::Perturb,
         JobKind::Assemble,
+        JobKind::Combine,
     ];
     if !opts.config.commands.is_empty() {
         kinds.push(JobKind::External);

@@ -47,6 +47,31 @@ struct Point {
     design: DesignView,
     /// The built-in analysis's diagnostics, typed (sections it lacks are None).
     diagnostics: Diagnostics,
+    /// With several flight conditions: each condition's diagnostics, by name.
+    conditions: Vec<(String, Diagnostics)>,
+}
+
+impl Point {
+    /// The diagnostics of condition `c` (`None`: the study's only one).
+    fn at(&self, c: Option<&str>) -> Option<&Diagnostics> {
+        match c {
+            None => Some(&self.diagnostics),
+            Some(c) => self.conditions.iter().find(|(n, _)| n == c).map(|(_, d)| d),
+        }
+    }
+}
+
+/// The sections a history figure draws: the one condition (`None`, no suffix), or
+/// each of several (`Some(name)`, series named `… at name`).
+fn sections(spec: &StudySpec) -> Vec<(Option<String>, String)> {
+    if spec.has_conditions() {
+        spec.conditions
+            .iter()
+            .map(|c| (Some(c.name.clone()), format!(" at {}", c.name)))
+            .collect()
+    } else {
+        vec![(None, String::new())]
+    }
 }
 
 fn plot_study(client: &Client, study: Option<&str>, out: &Path) -> anyhow::Result<()> {
@@ -77,19 +102,33 @@ fn plot_study(client: &Client, study: Option<&str>, out: &Path) -> anyhow::Resul
             .map(serde_json::from_value)
             .transpose()
             .map_err(|e| anyhow::anyhow!("design {}: its evaluation: {e}", d.index))?;
-        let diagnostics = evaluation
-            .map(|e| Diagnostics::read(&e.diagnostics))
-            .unwrap_or_default();
-        for (section, why) in &diagnostics.unparsed {
-            eprintln!(
-                "design {}: diagnostics `{section}` not plotted: {why}",
-                d.index
-            );
+        let mut conditions = Vec::new();
+        let diagnostics = match &evaluation {
+            Some(e) if spec.has_conditions() => {
+                for c in e.diagnostics["conditions"].as_array().into_iter().flatten() {
+                    let name = c["name"].as_str().unwrap_or("?").to_string();
+                    conditions.push((name, Diagnostics::read(&c["diagnostics"])));
+                }
+                Diagnostics::default()
+            }
+            Some(e) => Diagnostics::read(&e.diagnostics),
+            None => Diagnostics::default(),
+        };
+        for (at, dg) in std::iter::once(("", &diagnostics))
+            .chain(conditions.iter().map(|(n, d)| (n.as_str(), d)))
+        {
+            for (section, why) in &dg.unparsed {
+                eprintln!(
+                    "design {}{at}: diagnostics `{section}` not plotted: {why}",
+                    d.index
+                );
+            }
         }
         points.push(Point {
             index: d.index as f64,
             feasible: d.feasible == Some(true),
             diagnostics,
+            conditions,
             design: d,
         });
     }
@@ -108,16 +147,34 @@ fn plot_study(client: &Client, study: Option<&str>, out: &Path) -> anyhow::Resul
         rotor_api::study::AnalysisChoice::Builtin => "phugoid real part ζ_P (1/s)",
         _ => "objective",
     };
+    let sections = sections(&spec);
     figure("objective.svg", &|p| {
+        let mut lines = vec![Line::of(&points, "objective", |q| q.design.objective)];
+        // Several flight conditions: ζ_P at each, side by side.
+        for c in &spec.conditions {
+            lines.push(Line::of(&points, &format!("at {}", c.name), |q| {
+                q.design
+                    .condition_objectives
+                    .as_ref()
+                    .and_then(|m| m.get(&c.name).copied())
+            }));
+        }
         history(
             p,
             &title("objective (Fig. 2; filled: infeasible)"),
             objective,
-            &[Line::of(&points, "objective", |q| q.design.objective)],
+            &lines,
             &[],
             true,
         )
     })?;
+    let has = |f: &dyn Fn(&Diagnostics) -> bool| {
+        points.iter().any(|q| {
+            sections
+                .iter()
+                .any(|(c, _)| q.at(c.as_deref()).is_some_and(f))
+        })
+    };
     figure("variables.svg", &|p| {
         // Figs. 3-4 (offsets, GJ) in one.
         let lines: Vec<Line> = spec
@@ -158,47 +215,56 @@ fn plot_study(client: &Client, study: Option<&str>, out: &Path) -> anyhow::Resul
             false,
         )
     })?;
-    if points.iter().any(|q| q.diagnostics.t_f_s.is_some()) {
+    if has(&|d| d.t_f_s.is_some()) {
         figure("t_f.svg", &|p| {
             let limit = spec.constraints.t_f_limit_s;
+            let lines: Vec<Line> = sections
+                .iter()
+                .map(|(c, at)| {
+                    Line::of(&points, &format!("T_F{at}"), |q| {
+                        q.at(c.as_deref()).and_then(|d| d.t_f_s)
+                    })
+                })
+                .collect();
             history(
                 p,
                 &title("time to the inflexion point (Fig. 5)"),
                 "T_F (s)",
-                &[Line::of(&points, "T_F", |q| q.diagnostics.t_f_s)],
+                &lines,
                 &[(limit, "limit")],
                 true,
             )
         })?;
     }
-    if points.iter().any(|q| q.diagnostics.stability.is_some()) {
+    if has(&|d| d.stability.is_some()) {
         figure("lag_modes.svg", &|p| {
-            let lag = |ordinal: u32| {
-                move |q: &Point| {
-                    q.diagnostics
-                        .exponent(ModeKind::Lag, ordinal)
-                        .map(|e| e.real_per_rev)
+            let mut lines = Vec::new();
+            for (c, at) in &sections {
+                for ordinal in [1, 2] {
+                    lines.push(Line::of(&points, &format!("lag {ordinal}{at}"), |q| {
+                        q.at(c.as_deref())
+                            .and_then(|d| d.exponent(ModeKind::Lag, ordinal))
+                            .map(|e| e.real_per_rev)
+                    }));
                 }
-            };
+            }
             history(
                 p,
                 &title("lag-mode exponents (Fig. 6)"),
                 "real part (1/rev)",
-                &[
-                    Line::of(&points, "lag 1", lag(1)),
-                    Line::of(&points, "lag 2", lag(2)),
-                ],
+                &lines,
                 &[(0.0, "neutral")],
                 true,
             )
         })?;
     }
-    if points.iter().any(|q| q.diagnostics.root_loads.is_some()) {
+    if has(&|d| d.root_loads.is_some()) {
         figure("root_loads.svg", &|p| {
-            let limits = match points
-                .iter()
-                .find_map(|q| q.diagnostics.root_loads.as_ref())
-            {
+            let limits = match points.iter().find_map(|q| {
+                sections
+                    .iter()
+                    .find_map(|(c, _)| q.at(c.as_deref()).and_then(|d| d.root_loads.as_ref()))
+            }) {
                 Some(r) => vec![
                     (1.0 + r.delta_m_y, "1 + ΔM_y"),
                     (1.0 + r.delta_m_x, "1 + ΔM_x"),
@@ -209,17 +275,23 @@ fn plot_study(client: &Client, study: Option<&str>, out: &Path) -> anyhow::Resul
                 p,
                 &title("peak-to-peak root loads / baseline (Fig. 7)"),
                 "ratio",
-                &[
-                    Line::of(&points, "flap bending M_yR", |q| {
-                        q.diagnostics
-                            .root_loads
-                            .as_ref()
-                            .map(|r| r.flap_bending_ratio)
-                    }),
-                    Line::of(&points, "torsion M_xR", |q| {
-                        q.diagnostics.root_loads.as_ref().map(|r| r.torsion_ratio)
-                    }),
-                ],
+                &sections
+                    .iter()
+                    .flat_map(|(c, at)| {
+                        [
+                            Line::of(&points, &format!("flap bending M_yR{at}"), |q| {
+                                q.at(c.as_deref())
+                                    .and_then(|d| d.root_loads.as_ref())
+                                    .map(|r| r.flap_bending_ratio)
+                            }),
+                            Line::of(&points, &format!("torsion M_xR{at}"), |q| {
+                                q.at(c.as_deref())
+                                    .and_then(|d| d.root_loads.as_ref())
+                                    .map(|r| r.torsion_ratio)
+                            }),
+                        ]
+                    })
+                    .collect::<Vec<_>>(),
                 &limits,
                 true,
             )

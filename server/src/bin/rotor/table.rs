@@ -6,7 +6,8 @@ use rotor_api::views::DesignView;
 
 /// One line per design: index, phase, state, feasibility, objective, the design
 /// variables (and a sweep's study-file parameters) and the largest constraint with
-/// its name.
+/// its name. With several flight conditions, the objective at each condition
+/// (ζ_P, `obj@NAME`) follows the objective, side by side.
 pub fn print_table(spec: &StudySpec, designs: &[DesignView]) {
     let names: Vec<&str> = spec
         .design_variables
@@ -23,6 +24,10 @@ pub fn print_table(spec: &StudySpec, designs: &[DesignView]) {
         "{:>4} {:<13} {:<9} {:>5} {:>14}",
         "k", "phase", "state", "feas", "objective"
     );
+    let conditions: Vec<&str> = spec.conditions.iter().map(|c| c.name.as_str()).collect();
+    for c in &conditions {
+        head.push_str(&format!(" {:>14}", format!("obj@{c}")));
+    }
     for n in &names {
         head.push_str(&format!(" {n:>12}"));
     }
@@ -44,6 +49,12 @@ pub fn print_table(spec: &StudySpec, designs: &[DesignView]) {
                 .map(|f| format!("{f:.6e}"))
                 .unwrap_or_else(|| "-".into())
         );
+        for c in &conditions {
+            match d.condition_objectives.as_ref().and_then(|m| m.get(*c)) {
+                Some(z) => line.push_str(&format!(" {z:>14.6e}")),
+                None => line.push_str(&format!(" {:>14}", "-")),
+            }
+        }
         for n in &names {
             line.push_str(&format!(
                 " {:>12.6}",

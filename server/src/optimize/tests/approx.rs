@@ -255,6 +255,7 @@ fn order_by_leave_one_out_prefers_the_order_that_predicts_best() {
                 constraints: vec![x.sum() - 10.0],
                 restoration_objective: None,
                 needs_restoration: false,
+                objective_terms: Vec::new(),
             },
         })
         .collect();

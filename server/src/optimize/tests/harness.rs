@@ -49,6 +49,7 @@ pub fn evaluate(p: &Analytic, x: &[f64], restoration: Option<Restoration>) -> Ou
         constraints: p.constraints(&v).iter().copied().collect(),
         restoration_objective,
         needs_restoration,
+        objective_terms: Vec::new(),
     }
 }
 

@@ -23,6 +23,7 @@ fn ok(g: Vec<f64>) -> Outcome {
         constraints: g,
         restoration_objective: None,
         needs_restoration: false,
+        objective_terms: Vec::new(),
     }
 }
 

@@ -29,6 +29,7 @@ fn outcome() -> impl Strategy<Value = Outcome> {
                     constraints: vec![g1, g2],
                     restoration_objective,
                     needs_restoration,
+                    objective_terms: Vec::new(),
                 }
             ),
     ]
@@ -90,6 +91,7 @@ proptest! {
                     constraints: vec![g1, g2],
                     restoration_objective: Some(f),
                     needs_restoration: restoration,
+                    objective_terms: Vec::new(),
                 },
             })
             .collect();
@@ -134,6 +136,7 @@ proptest! {
                         constraints: vec![g1, g2],
                         restoration_objective: Some(f),
                         needs_restoration: false,
+                        objective_terms: Vec::new(),
                     },
                 }
             })
