@@ -47,6 +47,10 @@ pub struct StudyArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// With several flight conditions (`[[conditions]]`): analyse this one alone
+    /// (`evaluate` without it evaluates all of them).
+    #[arg(long, value_name = "NAME")]
+    pub condition: Option<String>,
 }
 
 impl StudyArgs {
@@ -58,9 +62,25 @@ impl StudyArgs {
         let spec = StudySpec::from_toml_str(&text)
             .map_err(|e| anyhow::anyhow!("{}: {e}", self.study.display()))?;
         let (variables, parameters) = split_assignments(parse_assignments(&self.set)?);
-        let spec = spec
+        let mut spec = spec
             .with_parameters(&parameters)
             .map_err(SetupError::Parameter)?;
+        if let Some(name) = &self.condition {
+            let names: Vec<&str> = spec.conditions.iter().map(|c| c.name.as_str()).collect();
+            let i = spec.condition_index(name).ok_or_else(|| {
+                if names.is_empty() {
+                    anyhow::anyhow!("--condition {name}: the study has one [flight] condition")
+                } else {
+                    anyhow::anyhow!(
+                        "--condition {name}: no such condition; the study has {}",
+                        names.join(", ")
+                    )
+                }
+            })?;
+            spec = spec
+                .at_condition(i)
+                .ok_or_else(|| anyhow::anyhow!("--condition {name}: no such condition"))?;
+        }
         let values = design_values(&spec, &variables)?;
         Ok((spec, values))
     }
