@@ -268,9 +268,7 @@ pub fn objective_terms(spec: &StudySpec, e: &Evaluation) -> Vec<f64> {
 ///
 /// A study with `[[conditions]]`: its combined evaluation carries the flag, set when
 /// any condition needs restoration (`rotor_api::conditions::combine`).
-pub fn needs_restoration(spec: &StudySpec, e: &Evaluation) -> bool {
-    rotor_api::conditions::needs_restoration(spec, e)
-}
+pub use rotor_api::conditions::needs_restoration;
 
 /// The wire phase of a design from its optimizer origin (`sweep` for every design
 /// of a sweep study).

@@ -12,8 +12,8 @@
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-use super::StudySpec;
 use super::check::{self, Check, index, join};
+use super::{ConstraintsSpec, StudySpec};
 use crate::error::SpecError;
 
 /// The most conditions one study may list (each adds 13 jobs per design).
@@ -151,15 +151,22 @@ impl StudySpec {
         if let Some(z) = c.cg_below_hub {
             ac.cg_below_hub = z;
         }
+        one.constraints = self.constraints_at(c);
+        Some(one)
+    }
+
+    /// The study's `[constraints]` with only the families condition `c` selects
+    /// switched on.
+    pub(crate) fn constraints_at(&self, c: &ConditionSpec) -> ConstraintsSpec {
+        let mut k = self.constraints.clone();
         if let Some(families) = &c.constraints {
             let on = |f: &str| families.iter().any(|n| n == f);
-            let k = &mut one.constraints;
             k.aeroelastic_stability &= on("aeroelastic_stability");
             k.root_flap_bending &= on("root_flap_bending");
             k.root_torsion &= on("root_torsion");
             k.cyclic_response &= on("cyclic_response");
         }
-        Some(one)
+        k
     }
 
     /// Checks `flight`, `conditions` and `objective` together.

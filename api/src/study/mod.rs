@@ -242,28 +242,24 @@ impl StudySpec {
     /// condition in the study's order.
     pub fn behaviour_constraint_names(&self) -> Vec<String> {
         if self.has_conditions() {
-            return (0..self.conditions.len())
-                .filter_map(|i| {
-                    let one = self.at_condition(i)?;
-                    let at = &self.conditions[i].name;
-                    Some(
-                        one.condition_constraint_names()
-                            .into_iter()
-                            .map(move |n| format!("{n}@{at}")),
-                    )
+            return self
+                .conditions
+                .iter()
+                .flat_map(|c| {
+                    self.constraint_names_with(&self.constraints_at(c))
+                        .into_iter()
+                        .map(move |n| format!("{n}@{}", c.name))
                 })
-                .flatten()
                 .collect();
         }
-        self.condition_constraint_names()
+        self.constraint_names_with(&self.constraints)
     }
 
-    /// The names of one condition's constraints (a `[flight]` study's).
-    fn condition_constraint_names(&self) -> Vec<String> {
+    /// The names of one condition's constraints with the switches `c`.
+    fn constraint_names_with(&self, c: &ConstraintsSpec) -> Vec<String> {
         match &self.analysis {
             AnalysisChoice::External(e) => (1..=e.constraints).map(|k| format!("g_{k}")).collect(),
             AnalysisChoice::Builtin => {
-                let c = &self.constraints;
                 let mut names = Vec::new();
                 if c.aeroelastic_stability {
                     names.extend((1..=self.numerics.modes).map(|k| format!("zeta_{k}")));

@@ -205,12 +205,10 @@ pub fn evaluate(
     variables: &BTreeMap<String, f64>,
 ) -> Result<Evaluation, RecipeError> {
     if spec.has_conditions() {
+        // Each condition's `evaluate` already hands its evaluation through JSON.
         let evaluations = (0..spec.conditions.len())
             .filter_map(|i| spec.at_condition(i))
-            .map(|one| {
-                let e = to_json("evaluation", &evaluate(&one, variables)?)?;
-                from_json("condition evaluation", &e)
-            })
+            .map(|one| evaluate(&one, variables))
             .collect::<Result<Vec<Evaluation>, RecipeError>>()?;
         let combined = rotor_api::conditions::combine(spec, &evaluations).map_err(|e| {
             RecipeError::BadInput {

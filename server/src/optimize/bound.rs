@@ -67,10 +67,6 @@ impl BoundNlp<'_> {
     pub fn design(z: &DVector<f64>) -> DVector<f64> {
         z.rows(0, z.len() - 1).into_owned()
     }
-
-    fn x(&self, z: &DVector<f64>) -> DVector<f64> {
-        Self::design(z)
-    }
 }
 
 impl Nlp for BoundNlp<'_> {
@@ -84,7 +80,7 @@ impl Nlp for BoundNlp<'_> {
         z[z.len() - 1]
     }
     fn constraints(&self, z: &DVector<f64>) -> DVector<f64> {
-        let x = self.x(z);
+        let x = Self::design(z);
         let tau = z[z.len() - 1];
         let inner = self.inner.constraints(&x);
         let mut g = DVector::zeros(self.constraint_count());
@@ -100,7 +96,7 @@ impl Nlp for BoundNlp<'_> {
         d
     }
     fn constraint_gradients(&self, z: &DVector<f64>) -> DMatrix<f64> {
-        let x = self.x(z);
+        let x = Self::design(z);
         let n = x.len();
         let inner = self.inner.constraint_gradients(&x);
         let mut m = DMatrix::zeros(self.constraint_count(), n + 1);
