@@ -4,7 +4,9 @@
 For each run: the wall time of `rotor run STUDY --workers N --new`, and from the
 jobs and designs the run stored (SQLite, read with Python's sqlite3):
 
-  work W      the sum of every done job's time (finished_ms - leased_ms);
+  work W      the sum of every done job's time: its run time on the worker
+              (run_us, as the worker reports it), else finished_ms - leased_ms
+              (a worker that leases ahead holds a lease before it starts it);
   path P      the critical path of the job graph: for each optimizer step, the
               longest trim -> (stability | perturbation) -> assembly chain of the designs it
               proposed, summed over the steps (designs of one step are
@@ -22,7 +24,7 @@ of the 1-worker to the 2-worker study time, and how far each run is from its
 bound. Usage:
 
   bench/speedup.py [--study studies/case1-soft-inplane.toml] [--rounds 3]
-                   [--bin target/release]
+                   [--bin target/release] [--prefetch 0,1]
 """
 import argparse
 import json
@@ -40,33 +42,34 @@ def analyse(db):
     (study_id, created) = c.execute(
         "SELECT id, created_ms FROM studies ORDER BY seq DESC LIMIT 1").fetchone()
     jobs = c.execute(
-        "SELECT design_idx, node, kind, parents, leased_ms, finished_ms FROM jobs "
+        "SELECT design_idx, node, kind, parents, leased_ms, finished_ms, run_us FROM jobs "
         "WHERE study_id = ? AND state = 'done'", (study_id,)).fetchall()
     steps = dict(c.execute(
         "SELECT idx, step_seq FROM designs WHERE study_id = ?", (study_id,)).fetchall())
     by_design = {}
-    for d, node, kind, parents, leased, finished in jobs:
-        by_design.setdefault(d, {})[node] = (json.loads(parents), leased, finished)
+    for d, node, kind, parents, leased, finished, run_us in jobs:
+        ran = run_us / 1e3 if run_us is not None else finished - leased
+        by_design.setdefault(d, {})[node] = (json.loads(parents), leased, finished, ran)
     groups = {}
     for d, nodes in by_design.items():
         # Longest chain through the design's graph (parents before children).
         finish = {}
         depth = {}
         for node in sorted(nodes):
-            parents, leased, done = nodes[node]
-            finish[node] = (done - leased) + max((finish[p] for p in parents), default=0)
+            parents, _, _, ran = nodes[node]
+            finish[node] = ran + max((finish[p] for p in parents), default=0)
             depth[node] = 1 + max((depth[p] for p in parents), default=-1)
         g = groups.setdefault(steps[d], {"path": 0, "work": 0, "first": None, "last": 0,
                                          "levels": []})
         levels = {}
-        for node, (_, leased, done) in nodes.items():
-            levels.setdefault(depth[node], []).append(done - leased)
+        for node, (_, _, _, ran) in nodes.items():
+            levels.setdefault(depth[node], []).append(ran)
         g["levels"].append([levels[k] for k in sorted(levels)])
         g["path"] = max(g["path"], max(finish.values()))
-        g["work"] += sum(done - leased for _, leased, done in nodes.values())
-        first = min(leased for _, leased, _ in nodes.values())
+        g["work"] += sum(ran for _, _, _, ran in nodes.values())
+        first = min(leased for _, leased, _, _ in nodes.values())
         g["first"] = first if g["first"] is None else min(g["first"], first)
-        g["last"] = max(g["last"], max(done for _, _, done in nodes.values()))
+        g["last"] = max(g["last"], max(done for _, _, done, _ in nodes.values()))
     order = sorted(groups)
     gaps = groups[order[0]]["first"] - created
     for a, b in zip(order, order[1:]):
@@ -94,11 +97,15 @@ def analyse(db):
             "bound1_s": bound(1) / 1e3, "bound2_s": bound(2) / 1e3}
 
 
-def run(bin_dir, study, workers, db):
+def run(bin_dir, study, workers, db, prefetch):
+    env = dict(os.environ)
+    if prefetch is not None:
+        # `rotor run`'s workers read it (rotor-worker --prefetch).
+        env["ROTOR_WORKER_PREFETCH"] = str(prefetch)
     t0 = time.monotonic()
     subprocess.run([os.path.join(bin_dir, "rotor"), "run", study, "--workers", str(workers),
                     "--db", db, "--new", "--json"], check=True, stdout=subprocess.DEVNULL,
-                   stderr=subprocess.DEVNULL)
+                   stderr=subprocess.DEVNULL, env=env)
     return time.monotonic() - t0
 
 
@@ -107,34 +114,49 @@ def main():
     ap.add_argument("--study", default="studies/case1-soft-inplane.toml")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--bin", default="target/release")
+    ap.add_argument("--prefetch", default=None,
+                    help="the workers' --prefetch, or several (e.g. 0,1) to compare them "
+                         "side by side in each round (default: the worker's own default)")
     a = ap.parse_args()
+    prefetches = [None] if a.prefetch is None else [int(p) for p in a.prefetch.split(",")]
     tmp = tempfile.mkdtemp(prefix="rotor-speedup-")
-    walls = {1: [], 2: []}
+    walls = {(p, n): [] for p in prefetches for n in (1, 2)}
     try:
         load = open("/proc/loadavg").read().split()[:3]
     except OSError:
         load = ["?"]
     print(f"# {a.study}, {a.rounds} rounds of 1 then 2 workers; {os.cpu_count()} cores, "
           f"load {' '.join(load)} at start")
-    print("workers  process_s  study_s  designs  jobs  work_s  path_s  gaps_s  bound_s  study/bound")
+    print("prefetch  workers  process_s  study_s  designs  jobs  work_s  path_s  gaps_s  bound_s  "
+          "study/bound")
     for r in range(a.rounds):
-        for n in (1, 2):
-            db = os.path.join(tmp, f"run-{r}-{n}.db")
-            wall = run(a.bin, a.study, n, db)
-            s = analyse(db)
-            b = s[f"bound{n}_s"]
-            walls[n].append((s["study_s"], b))
-            print(f"{n:7d}  {wall:9.2f}  {s['study_s']:7.2f}  {s['designs']:7d}  {s['jobs']:4d}  "
-                  f"{s['work_s']:6.2f}  {s['path_s']:6.2f}  {s['gaps_s']:6.2f}  {b:7.2f}  "
-                  f"{s['study_s'] / b:11.3f}")
-            sys.stdout.flush()
-    m1 = statistics.median(w for w, _ in walls[1])
-    m2 = statistics.median(w for w, _ in walls[2])
-    b2 = statistics.median(b for _, b in walls[2])
-    b1 = statistics.median(b for _, b in walls[1])
-    print(f"median study time: 1 worker {m1:.2f} s, 2 workers {m2:.2f} s; ratio {m1 / m2:.2f}x")
-    print(f"median bound: 1 worker {b1:.2f} s, 2 workers {b2:.2f} s; "
-          f"2-worker run at {m2 / b2:.2f}x its bound; bound ratio {m1 / b2:.2f}x")
+        for p in prefetches:
+            for n in (1, 2):
+                db = os.path.join(tmp, f"run-{r}-{p}-{n}.db")
+                wall = run(a.bin, a.study, n, db, p)
+                s = analyse(db)
+                b = s[f"bound{n}_s"]
+                walls[(p, n)].append((s["study_s"], b))
+                print(f"{'default' if p is None else p:>8}  {n:7d}  {wall:9.2f}  "
+                      f"{s['study_s']:7.2f}  {s['designs']:7d}  {s['jobs']:4d}  "
+                      f"{s['work_s']:6.2f}  {s['path_s']:6.2f}  {s['gaps_s']:6.2f}  {b:7.2f}  "
+                      f"{s['study_s'] / b:11.3f}")
+                sys.stdout.flush()
+    for p in prefetches:
+        label = "" if p is None else f"prefetch {p}: "
+        m1 = statistics.median(w for w, _ in walls[(p, 1)])
+        m2 = statistics.median(w for w, _ in walls[(p, 2)])
+        b2 = statistics.median(b for _, b in walls[(p, 2)])
+        b1 = statistics.median(b for _, b in walls[(p, 1)])
+        print(f"{label}median study time: 1 worker {m1:.2f} s, 2 workers {m2:.2f} s; "
+              f"ratio {m1 / m2:.2f}x")
+        print(f"{label}median bound: 1 worker {b1:.2f} s, 2 workers {b2:.2f} s; "
+              f"2-worker run at {m2 / b2:.2f}x its bound; bound ratio {m1 / b2:.2f}x")
+    try:
+        load = open("/proc/loadavg").read().split()[:3]
+    except OSError:
+        load = ["?"]
+    print(f"# load {' '.join(load)} at the end")
 
 
 if __name__ == "__main__":

@@ -208,6 +208,12 @@ pub struct JobResult {
     /// The output, as the worker's recipe defines it for the job's kind (for
     /// `assemble` and `external`: an `Evaluation`).
     pub output: serde_json::Value,
+    /// How long the job ran on the worker (µs), from its start to its output: a
+    /// lease taken ahead of a free slot (`--prefetch`) waits before it starts, so
+    /// the coordinator's lease-to-completion time is not the job's. Optional (an
+    /// older worker does not send it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub run_us: Option<u64>,
 }
 
 /// A job that could not be completed.

@@ -86,6 +86,7 @@ fn jobs_and_leases_have_the_documented_shape() {
         job_id: "j-7".into(),
         worker_id: "w-1".into(),
         output: json!({"forces": [1.0, 2.0]}),
+        run_us: None,
     });
     let f = round_trip(&JobFailure {
         lease_id: "l-9".into(),
@@ -104,6 +105,7 @@ fn completion_batches_have_the_documented_shape() {
         job_id: "j-7".into(),
         worker_id: "w-1".into(),
         output: json!({"objective": 1.5}),
+        run_us: None,
     };
     let b = round_trip(&CompletionBatch {
         results: vec![r.clone(), r],

@@ -169,6 +169,7 @@ pub fn analytic_answer(lease: &rotor_api::Lease, worker_id: &str) -> rotor_api::
         job_id: lease.job.id.clone(),
         worker_id: worker_id.into(),
         output: serde_json::json!({"objective": f, "constraints": [{"name": "g_1", "value": g}], "feasible": g <= 0.0}),
+        run_us: None,
     }
 }
 

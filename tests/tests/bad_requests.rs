@@ -180,6 +180,7 @@ fn bad_requests_are_refused_and_change_nothing() {
         job_id: lease.job.id.clone(),
         worker_id: req.worker_id.clone(),
         output: serde_json::json!({"objective": 1.0, "constraints": [{"name": "g_1", "value": -1.0}], "feasible": true}),
+        run_us: None,
     };
     let e = good.complete(&result).unwrap_err();
     assert_eq!(
@@ -208,6 +209,7 @@ fn bad_requests_are_refused_and_change_nothing() {
         lease_id: lease.lease_id.clone(),
         job_id: lease.job.id.clone(),
         output: result.output.clone(),
+        run_us: None,
     };
     let e = good.complete(&foreign).unwrap_err();
     assert_eq!(e.status(), Some(410), "{e}");

@@ -47,6 +47,7 @@ fn answer(lease: &Lease, worker: &LeaseRequest) -> JobResult {
         job_id: lease.job.id.clone(),
         worker_id: worker.worker_id.clone(),
         output: serde_json::json!({"objective": f, "constraints": [{"name": "g_1", "value": g}], "feasible": g <= 0.0}),
+        run_us: None,
     }
 }
 

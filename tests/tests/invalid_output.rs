@@ -32,6 +32,7 @@ fn answer(l: &Lease, output: serde_json::Value) -> rotor_api::JobResult {
         job_id: l.job.id.clone(),
         worker_id: "w".into(),
         output,
+        run_us: None,
     }
 }
 

@@ -4,7 +4,9 @@
 
 use rotor_api::LeaseRequest;
 use rotor_api::client::Client;
-use rotor_e2e::{Server, Worker, analytic_study, wait_over, wait_until, write_worker_config};
+use rotor_e2e::{
+    Server, Worker, analytic_study, four_at_once, wait_over, wait_until, write_worker_config,
+};
 use std::time::Duration;
 
 const TOKEN: &str = "lease-token-0123456789abcdef";
@@ -29,6 +31,28 @@ fn heartbeats_keep_a_job_longer_than_its_lease() {
     assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
     assert_eq!(s.designs_evaluated, 4);
     assert_eq!(metric(&client, "rotor_lease_expiries_total"), 0.0);
+}
+
+#[test]
+fn leases_taken_ahead_are_heartbeated_while_they_wait() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = Server::start(
+        &dir.path().join("ahead.db"),
+        TOKEN,
+        &["--lease-ttl-ms", "300"],
+    );
+    let client = Client::new(&server.url, Some(TOKEN.into()));
+    // One slot and two leases ahead of it: the second waits 900 ms and the third
+    // 1800 ms before they start, three and six lease durations.
+    let cfg = write_worker_config(dir.path(), &["--sleep-ms", "900"]);
+    let _w = Worker::start_with(&server.url, TOKEN, &cfg, 1, &["--prefetch", "2"]);
+    // Four designs ready at once (a given starting set), then the optimizer's.
+    let id = client.create_study(&four_at_once()).unwrap().id;
+    let s = wait_over(&client, &id, Duration::from_secs(60));
+    assert_eq!(s.state, rotor_api::StudyState::Finished, "{s:?}");
+    assert!(s.designs_evaluated >= 4, "{s:?}");
+    assert_eq!(metric(&client, "rotor_lease_expiries_total"), 0.0);
+    assert_eq!(metric(&client, "rotor_job_retries_total"), 0.0);
 }
 
 #[test]

@@ -35,6 +35,16 @@ struct ServiceArgs {
     /// Jobs run at once.
     #[arg(long, default_value_t = 1)]
     concurrency: usize,
+    /// Leases taken ahead of a free slot, so that a slot starts its next job as
+    /// soon as it finishes one (the result is posted and the next lease asked for
+    /// meanwhile); heartbeated while they wait. 0: lease only for free slots.
+    #[arg(
+        long,
+        env = "ROTOR_WORKER_PREFETCH",
+        value_name = "N",
+        default_value_t = 1
+    )]
+    prefetch: usize,
     /// Worker configuration (external analysis commands).
     #[arg(long)]
     config: Option<PathBuf>,
@@ -75,6 +85,9 @@ fn main() -> std::process::ExitCode {
     cli::exit_code(serve(cli.service))
 }
 
+/// The most leases a worker holds ahead of its free slots (`--prefetch`).
+const MAX_PREFETCH: usize = 64;
+
 /// Service mode: lease jobs from the coordinator until SIGTERM or SIGINT.
 fn serve(a: ServiceArgs) -> anyhow::Result<()> {
     let filter = tracing_subscriber::EnvFilter::try_from_default_env()
@@ -99,6 +112,12 @@ fn serve(a: ServiceArgs) -> anyhow::Result<()> {
         Some(s) => anyhow::bail!("--idle-exit-s: {s} is not a number of seconds ≥ 0"),
         None => None,
     };
+    if a.prefetch > MAX_PREFETCH {
+        anyhow::bail!(
+            "--prefetch: {} leases held ahead is more than {MAX_PREFETCH}; each waits for a free slot",
+            a.prefetch
+        );
+    }
     let host = std::env::var("HOSTNAME").unwrap_or_else(|_| "worker".into());
     let stop = Arc::new(AtomicBool::new(false));
     for sig in [signal_hook::consts::SIGTERM, signal_hook::consts::SIGINT] {
@@ -109,6 +128,7 @@ fn serve(a: ServiceArgs) -> anyhow::Result<()> {
             server,
             token,
             concurrency: a.concurrency,
+            prefetch: a.prefetch,
             config,
             worker_id: a
                 .worker_id

@@ -266,6 +266,7 @@ impl Scheduler {
                 leased_ms: hold.leased_ms,
                 now_ms: now,
                 analysis: Some(&hold.analysis),
+                run_us: r.run_us.and_then(|us| i64::try_from(us).ok()),
             },
             &p.output,
         )

@@ -344,6 +344,7 @@ impl Scheduler {
                 leased_ms: hold.leased_ms,
                 now_ms: now,
                 analysis: None,
+                run_us: None,
             },
             &why,
         )

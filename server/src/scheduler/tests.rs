@@ -62,6 +62,7 @@ pub(super) fn result(l: &Lease, worker: &str, lease_id: Option<&str>) -> JobResu
         worker_id: worker.to_string().into(),
         output: serde_json::json!({"objective": (x1 - 1.0).powi(2) + (x2 - 2.0).powi(2),
             "constraints": [{"name": "g_1", "value": g}], "feasible": g <= 0.0}),
+        run_us: None,
     }
 }
 

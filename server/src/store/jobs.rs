@@ -129,6 +129,8 @@ pub struct Outcome<'a> {
     pub now_ms: i64,
     /// The analysis build of the lease (stored with a done job's output).
     pub analysis: Option<&'a str>,
+    /// How long a done job ran on its worker (µs, `JobResult::run_us`).
+    pub run_us: Option<i64>,
 }
 
 /// Stores job `o.id` as done with its output, if it is still open (`waiting` or
@@ -137,7 +139,7 @@ pub async fn mark_done(c: &mut Conn, o: &Outcome<'_>, output: &str) -> Result<bo
     let r = sqlx::query(
         "UPDATE jobs SET state = 'done', output = ?2, lease_id = ?3, worker_id = ?4, \
          attempts = ?5, leased_ms = ?6, finished_ms = ?7, lease_expires_ms = NULL, \
-         analysis = ?8 WHERE id = ?1 AND state IN ('waiting', 'ready')",
+         analysis = ?8, run_us = ?9 WHERE id = ?1 AND state IN ('waiting', 'ready')",
     )
     .bind(o.id)
     .bind(output)
@@ -147,6 +149,7 @@ pub async fn mark_done(c: &mut Conn, o: &Outcome<'_>, output: &str) -> Result<bo
     .bind(o.leased_ms)
     .bind(o.now_ms)
     .bind(o.analysis)
+    .bind(o.run_us)
     .execute(c)
     .await?;
     Ok(r.rows_affected() == 1)

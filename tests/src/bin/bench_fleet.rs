@@ -264,6 +264,7 @@ fn worker(
                     job_id: l.job.id,
                     worker_id: req.worker_id.clone(),
                     output,
+                    run_us: None,
                 },
             ));
         }

@@ -63,6 +63,7 @@ fn answer(lease: Lease, worker_id: &rotor_api::WorkerId) -> JobResult {
         job_id: lease.job.id,
         worker_id: worker_id.clone(),
         output: serde_json::json!({"objective": x * x, "constraints": [], "feasible": true}),
+        run_us: None,
     }
 }
 

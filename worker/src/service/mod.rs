@@ -11,9 +11,10 @@ pub mod external;
 use rotor_api::client::{Client, ClientError};
 use rotor_api::study::AnalysisChoice;
 use rotor_api::{
-    Heartbeat, JobFailure, JobInput, JobKind, JobResult, Lease, LeaseRequest, MAX_JOBS_PER_LEASE,
-    MAX_RESULTS_PER_BATCH, Stage, WorkerId,
+    Heartbeat, JobFailure, JobId, JobInput, JobKind, JobResult, Lease, LeaseId, LeaseRequest,
+    MAX_JOBS_PER_LEASE, MAX_RESULTS_PER_BATCH, Stage, WorkerId,
 };
+use std::collections::VecDeque;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::sync::{Arc, Condvar, Mutex};
@@ -31,6 +32,10 @@ pub struct ServiceOptions {
     pub token: String,
     /// Jobs run at once (one thread each).
     pub concurrency: usize,
+    /// Leases taken ahead of a free slot (`--prefetch`), so that a slot that
+    /// finishes a job starts the next one at once instead of after a completion
+    /// and a lease request; they are heartbeated while they wait.
+    pub prefetch: usize,
     /// External commands.
     pub config: WorkerConfig,
     /// This worker's id (every lease of the process is held under it).
@@ -52,21 +57,23 @@ pub struct ServiceOptions {
 /// Runs the service until `stop` is set, then returns once every thread has
 /// finished its job in hand.
 ///
-/// One thread leases, for all the free slots in one request (`max_jobs`); each of
-/// the `concurrency` runner threads takes one lease at a time from it, and hands a
-/// finished job's output to the posting thread, which sends every output finished
-/// by the time it is free in one request (`POST /v1/jobs/complete`) — never waiting
-/// for more. A slot is free again once its result is delivered, so leases are
-/// asked for only for free slots and none waits behind another job.
+/// One thread leases, for all the free slots in one request (`max_jobs`), into a
+/// queue; each of the `concurrency` runner threads takes one lease at a time from
+/// it, and hands a finished job's output to the posting thread, which sends every
+/// output finished by the time it is free in one request (`POST /v1/jobs/complete`)
+/// — never waiting for more. A slot is free again once its result is delivered.
+/// There are `concurrency + prefetch` slots: the `prefetch` extra leases wait in
+/// the queue (heartbeated by the lease thread), so that a runner that finishes a
+/// job starts the next at once, while its result is posted and the next lease is
+/// asked for. With `prefetch` 0 no lease waits behind another job.
 pub fn run(opts: ServiceOptions, stop: Arc<AtomicBool>) -> anyhow::Result<()> {
     let opts = Arc::new(opts);
     let slots = opts.concurrency.max(1);
     let free = Arc::new(Slots {
-        free: Mutex::new(slots),
+        free: Mutex::new(slots + opts.prefetch),
         freed: Condvar::new(),
     });
-    let (tx, rx) = mpsc::channel::<Lease>();
-    let rx = Arc::new(Mutex::new(rx));
+    let queue = Arc::new(Queue::default());
     let (done_tx, done_rx) = mpsc::channel::<Finished>();
     let poster = {
         let opts = opts.clone();
@@ -80,12 +87,12 @@ pub fn run(opts: ServiceOptions, stop: Arc<AtomicBool>) -> anyhow::Result<()> {
         .map(|k| {
             let opts = opts.clone();
             let stop = stop.clone();
-            let rx = rx.clone();
+            let queue = queue.clone();
             let free = free.clone();
             let done = done_tx.clone();
             std::thread::Builder::new()
                 .name(format!("job-{k}"))
-                .spawn(move || runner(&opts, &rx, &done, &free, &stop))
+                .spawn(move || runner(&opts, &queue, &done, &free, &stop))
         })
         .collect::<Result<_, _>>()?;
     // Only the runners may hold senders, so that the poster stops after them.
@@ -94,13 +101,19 @@ pub fn run(opts: ServiceOptions, stop: Arc<AtomicBool>) -> anyhow::Result<()> {
         let opts = opts.clone();
         let stop = stop.clone();
         let free = free.clone();
+        let queue = queue.clone();
         std::thread::Builder::new()
             .name("lease".into())
-            .spawn(move || lease_loop(&opts, &tx, &free, &stop))?
+            .spawn(move || {
+                let r = lease_loop(&opts, &queue, &free, &stop);
+                queue.close();
+                r
+            })?
             .join()
     };
-    // The lease thread has dropped its sender: each runner finishes the leases
-    // already handed to it, then sees the channel closed.
+    // The lease thread has closed the queue: each runner finishes the leases
+    // already taken (the queued ones included), then sees the queue closed.
+    queue.close();
     for t in runners {
         let _ = t.join();
     }
@@ -139,6 +152,118 @@ impl Slots {
     }
 }
 
+/// Leases taken and not yet started, oldest first: the runners take from the
+/// front; the lease thread adds to the back and heartbeats what waits
+/// ([`Queue::beat_waiting`]), so that a lease taken ahead of a free slot
+/// (`--prefetch`) does not expire before its job starts.
+#[derive(Default)]
+struct Queue {
+    state: Mutex<QueueState>,
+    ready: Condvar,
+}
+
+#[derive(Default)]
+struct QueueState {
+    waiting: VecDeque<Waiting>,
+    closed: bool,
+}
+
+struct Waiting {
+    lease: Lease,
+    /// When the lease was granted or last heartbeated.
+    beaten: Instant,
+}
+
+impl Queue {
+    fn state(&self) -> std::sync::MutexGuard<'_, QueueState> {
+        self.state.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    fn push(&self, lease: Lease) {
+        self.state().waiting.push_back(Waiting {
+            lease,
+            beaten: Instant::now(),
+        });
+        self.ready.notify_one();
+    }
+
+    /// No more leases will come; the runners empty the queue, then stop.
+    fn close(&self) {
+        self.state().closed = true;
+        self.ready.notify_all();
+    }
+
+    /// The next lease to run; `None` once the queue is closed and empty.
+    fn take(&self) -> Option<Lease> {
+        let mut st = self.state();
+        loop {
+            if let Some(w) = st.waiting.pop_front() {
+                return Some(w.lease);
+            }
+            if st.closed {
+                return None;
+            }
+            st = self.ready.wait(st).unwrap_or_else(|e| e.into_inner());
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        self.state().waiting.is_empty()
+    }
+
+    /// The shortest lease duration among the waiting leases.
+    fn shortest_ttl(&self) -> Option<Duration> {
+        let st = self.state();
+        st.waiting
+            .iter()
+            .map(|w| Duration::from_millis(w.lease.ttl_ms))
+            .min()
+    }
+
+    /// Heartbeats every waiting lease a third of its duration old; drops (and
+    /// gives the slot back for) one the coordinator says is gone. The requests go
+    /// out without the lock held, so the runners can take leases meanwhile.
+    fn beat_waiting(&self, client: &Client, worker_id: &WorkerId, free: &Slots) {
+        let due: Vec<(LeaseId, JobId)> = {
+            let st = self.state();
+            st.waiting
+                .iter()
+                .filter(|w| w.beaten.elapsed() >= Duration::from_millis(w.lease.ttl_ms / 3))
+                .map(|w| (w.lease.lease_id.clone(), w.lease.job.id.clone()))
+                .collect()
+        };
+        for (lease_id, job_id) in due {
+            let hb = Heartbeat {
+                lease_id: lease_id.clone(),
+                worker_id: worker_id.clone(),
+            };
+            let lost = match client.heartbeat(&job_id.0, &hb) {
+                Ok(_) => false,
+                Err(e) if e.is_transport() => {
+                    tracing::warn!(error = %e, job = %job_id, "heartbeat failed; coordinator away");
+                    false
+                }
+                Err(e) => {
+                    tracing::warn!(error = %e, job = %job_id, "lease lost before the job started; dropping it");
+                    true
+                }
+            };
+            let mut st = self.state();
+            let Some(k) = st.waiting.iter().position(|w| w.lease.lease_id == lease_id) else {
+                // A runner took it meanwhile: its own heartbeats keep it.
+                continue;
+            };
+            if lost {
+                st.waiting.remove(k);
+                drop(st);
+                free.give_back(1);
+            } else {
+                st.waiting[k].beaten = Instant::now();
+            }
+        }
+    }
+}
+
 /// A job's output waiting for the posting thread.
 struct Finished {
     result: JobResult,
@@ -154,18 +279,14 @@ fn worker_id(opts: &ServiceOptions) -> WorkerId {
 /// outputs go to the poster (which frees their slots), failures are reported here.
 fn runner(
     opts: &ServiceOptions,
-    rx: &Mutex<mpsc::Receiver<Lease>>,
+    queue: &Queue,
     done: &mpsc::Sender<Finished>,
     free: &Slots,
     stop: &AtomicBool,
 ) {
     let client = Client::new(&opts.server, Some(opts.token.clone()));
     let worker_id = worker_id(opts);
-    loop {
-        let next = rx.lock().unwrap_or_else(|e| e.into_inner()).recv();
-        let Ok(lease) = next else {
-            return;
-        };
+    while let Some(lease) = queue.take() {
         let span = tracing::info_span!("job", job = %lease.job.id, kind = ?lease.job.kind,
             study = %lease.job.study_id, design = lease.job.design_index, attempt = lease.job.attempt);
         let finished = {
@@ -202,7 +323,7 @@ impl Backoff {
 /// refuses the token.
 fn lease_loop(
     opts: &ServiceOptions,
-    tx: &mpsc::Sender<Lease>,
+    queue: &Queue,
     free: &Slots,
     stop: &AtomicBool,
 ) -> Result<(), String> {
@@ -224,29 +345,43 @@ fn lease_loop(
         analysis: Some(opts.analysis_id.clone()),
     };
     let mut backoff = Backoff::new();
-    let slots = opts.concurrency.max(1);
+    let capacity = opts.concurrency.max(1) + opts.prefetch;
+    let id = worker_id(opts);
     // Since when every slot has been free and the queue empty (None: busy).
     let mut idle_since: Option<Instant> = None;
     while !stop.load(Ordering::Relaxed) {
-        let n = {
-            let mut n = free.count();
-            while *n == 0 && !stop.load(Ordering::Relaxed) {
-                n = free
+        let n = loop {
+            let n = {
+                let n = free.count();
+                if *n > 0 || stop.load(Ordering::Relaxed) {
+                    break *n;
+                }
+                *free
                     .freed
                     .wait_timeout(n, Duration::from_millis(50))
                     .unwrap_or_else(|e| e.into_inner())
-                    .0;
+                    .0
+            };
+            if n > 0 {
+                break n;
             }
-            *n
+            queue.beat_waiting(&client, &id, free);
         };
         if stop.load(Ordering::Relaxed) {
             break;
         }
+        queue.beat_waiting(&client, &id, free);
+        // While leases wait in the queue, a long poll must not outlast their
+        // heartbeat period.
+        let wait = match queue.shortest_ttl() {
+            Some(ttl) => opts.lease_wait.min(ttl / 4),
+            None => opts.lease_wait,
+        };
         let max_jobs = (n as u32).min(MAX_JOBS_PER_LEASE);
-        match client.lease_batch(&req, max_jobs, opts.lease_wait) {
+        match client.lease_batch(&req, max_jobs, wait) {
             Ok(leases) => {
                 backoff.reset();
-                if leases.is_empty() && n == slots {
+                if leases.is_empty() && n == capacity && queue.is_empty() {
                     let since = *idle_since.get_or_insert_with(Instant::now);
                     if let Some(limit) = opts.idle_exit
                         && since.elapsed() >= limit
@@ -264,9 +399,7 @@ fn lease_loop(
                 // least `n` are still free.
                 *free.count() -= leases.len();
                 for lease in leases {
-                    if tx.send(lease).is_err() {
-                        return Ok(());
-                    }
+                    queue.push(lease);
                 }
             }
             Err(e) if e.status() == Some(401) => {
@@ -398,6 +531,7 @@ fn run_job(
                     job_id: lease.job.id,
                     worker_id: worker_id.clone(),
                     output,
+                    run_us: Some(u64::try_from(started.elapsed().as_micros()).unwrap_or(u64::MAX)),
                 },
                 seconds,
             });
