@@ -24,7 +24,9 @@ of the 1-worker to the 2-worker study time, and how far each run is from its
 bound. Usage:
 
   bench/speedup.py [--study studies/case1-soft-inplane.toml] [--rounds 3]
-                   [--bin target/release] [--prefetch 0,1]
+                   [--bin target/release] [--prefetch 0,1] [--granularity auto,stages]
+
+A variant is printed as PREFETCH/GRANULARITY ('-': the worker's default).
 """
 import argparse
 import json
@@ -97,16 +99,23 @@ def analyse(db):
             "bound1_s": bound(1) / 1e3, "bound2_s": bound(2) / 1e3}
 
 
-def run(bin_dir, study, workers, db, prefetch):
+def run(bin_dir, study, workers, db, prefetch, granularity):
     env = dict(os.environ)
     if prefetch is not None:
         # `rotor run`'s workers read it (rotor-worker --prefetch).
         env["ROTOR_WORKER_PREFETCH"] = str(prefetch)
     t0 = time.monotonic()
-    subprocess.run([os.path.join(bin_dir, "rotor"), "run", study, "--workers", str(workers),
-                    "--db", db, "--new", "--json"], check=True, stdout=subprocess.DEVNULL,
-                   stderr=subprocess.DEVNULL, env=env)
+    cmd = [os.path.join(bin_dir, "rotor"), "run", study, "--workers", str(workers),
+           "--db", db, "--new", "--json"]
+    if granularity is not None:
+        cmd += ["--job-granularity", granularity]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
     return time.monotonic() - t0
+
+
+def label_of(variant):
+    p, g = variant
+    return f"{'-' if p is None else p}/{g or 'auto'}"
 
 
 def main():
@@ -117,8 +126,14 @@ def main():
     ap.add_argument("--prefetch", default=None,
                     help="the workers' --prefetch, or several (e.g. 0,1) to compare them "
                          "side by side in each round (default: the worker's own default)")
+    ap.add_argument("--granularity", default=None,
+                    help="rotor run --job-granularity, or several (e.g. auto,stages) to compare "
+                         "them side by side in each round (default: auto)")
     a = ap.parse_args()
     prefetches = [None] if a.prefetch is None else [int(p) for p in a.prefetch.split(",")]
+    cuts = [None] if a.granularity is None else a.granularity.split(",")
+    # Each variant: (prefetch, granularity).
+    prefetches = [(p, g) for p in prefetches for g in cuts]
     tmp = tempfile.mkdtemp(prefix="rotor-speedup-")
     walls = {(p, n): [] for p in prefetches for n in (1, 2)}
     try:
@@ -127,23 +142,23 @@ def main():
         load = ["?"]
     print(f"# {a.study}, {a.rounds} rounds of 1 then 2 workers; {os.cpu_count()} cores, "
           f"load {' '.join(load)} at start")
-    print("prefetch  workers  process_s  study_s  designs  jobs  work_s  path_s  gaps_s  bound_s  "
+    print("variant         workers  process_s  study_s  designs  jobs  work_s  path_s  gaps_s  bound_s  "
           "study/bound")
     for r in range(a.rounds):
         for p in prefetches:
             for n in (1, 2):
-                db = os.path.join(tmp, f"run-{r}-{p}-{n}.db")
-                wall = run(a.bin, a.study, n, db, p)
+                db = os.path.join(tmp, f"run-{r}-{p[0]}-{p[1]}-{n}.db")
+                wall = run(a.bin, a.study, n, db, *p)
                 s = analyse(db)
                 b = s[f"bound{n}_s"]
                 walls[(p, n)].append((s["study_s"], b))
-                print(f"{'default' if p is None else p:>8}  {n:7d}  {wall:9.2f}  "
+                print(f"{label_of(p):>14}  {n:7d}  {wall:9.2f}  "
                       f"{s['study_s']:7.2f}  {s['designs']:7d}  {s['jobs']:4d}  "
                       f"{s['work_s']:6.2f}  {s['path_s']:6.2f}  {s['gaps_s']:6.2f}  {b:7.2f}  "
                       f"{s['study_s'] / b:11.3f}")
                 sys.stdout.flush()
     for p in prefetches:
-        label = "" if p is None else f"prefetch {p}: "
+        label = "" if p == (None, None) else f"{label_of(p)}: "
         m1 = statistics.median(w for w, _ in walls[(p, 1)])
         m2 = statistics.median(w for w, _ in walls[(p, 2)])
         b2 = statistics.median(b for _, b in walls[(p, 2)])

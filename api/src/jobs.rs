@@ -71,6 +71,8 @@ pub enum JobKind {
     External,
     /// A multi-condition design's evaluation from its conditions' evaluations.
     Combine,
+    /// One flight condition's whole built-in evaluation in one job.
+    Condition,
 }
 
 crate::states::names!(JobKind, "job kind", {
@@ -80,6 +82,7 @@ crate::states::names!(JobKind, "job kind", {
     Assemble => "assemble",
     External => "external",
     Combine => "combine",
+    Condition => "condition",
 });
 
 /// A unit of work handed to a worker.
@@ -128,6 +131,11 @@ pub struct LeaseRequest {
     /// its evaluations never mix two versions of the analysis.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub analysis: Option<String>,
+    /// How many jobs the worker runs at once (`rotor-worker --concurrency`; absent:
+    /// unknown). The coordinator adds up the slots of the workers it has seen
+    /// lately to choose a new design's [`crate::Granularity`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slots: Option<u32>,
 }
 
 /// The analysis build of a lease request that names none.

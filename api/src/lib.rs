@@ -21,6 +21,6 @@ pub use jobs::{
     LeaseRequest, MAX_JOBS_PER_LEASE, MAX_RESULTS_PER_BATCH, StudyId, UNVERSIONED_ANALYSIS,
     WorkerId,
 };
-pub use recipe::{JobInput, PERTURBATIONS, Stage, StageNode, job_graph};
+pub use recipe::{Granularity, JobInput, PERTURBATIONS, Stage, StageNode, job_graph, job_graph_as};
 pub use states::{DesignState, JobState, StudyPhase, StudyState, UnknownName};
 pub use study::StudySpec;

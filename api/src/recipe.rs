@@ -44,6 +44,12 @@ pub enum Stage {
     /// A study with several flight conditions: the design's evaluation from each
     /// condition's (`rotor_api::conditions::combine`).
     Combine,
+    /// One flight condition's whole evaluation in one job (or a one-condition
+    /// study's): trim, stability, the perturbations and the assembly one after
+    /// another in the worker's process, with the same functions and the same JSON
+    /// hand-offs as the staged graph, so its output is the `assemble` job's bit for
+    /// bit ([`Granularity::Conditions`]).
+    Condition,
 }
 
 impl Stage {
@@ -56,6 +62,35 @@ impl Stage {
             Stage::Assemble => JobKind::Assemble,
             Stage::External => JobKind::External,
             Stage::Combine => JobKind::Combine,
+            Stage::Condition => JobKind::Condition,
+        }
+    }
+}
+
+/// How finely a design's built-in analysis is cut into jobs. Either way every
+/// result is the same bit for bit; only the parallelism and the number of
+/// requests differ.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum Granularity {
+    /// Per condition a trim, a stability analysis, ten perturbations (these eleven
+    /// parallel) and an assembly: 13 jobs of 1-40 ms, for more workers than
+    /// conditions.
+    Stages,
+    /// Per condition one [`Stage::Condition`] job (~100 ms): 13 times fewer
+    /// leases and completions, for a queue longer than the workers.
+    Conditions,
+}
+
+impl Granularity {
+    /// The granularity of a stored graph: [`Granularity::Conditions`] if any node
+    /// is a [`Stage::Condition`].
+    pub fn of_stages(stages: impl IntoIterator<Item = Stage>) -> Self {
+        if stages.into_iter().any(|s| s == Stage::Condition) {
+            Granularity::Conditions
+        } else {
+            Granularity::Stages
         }
     }
 }
@@ -84,6 +119,21 @@ pub struct StageNode {
 /// node whose parents are the conditions' last nodes in the study's order. Every
 /// condition's jobs are independent of the other conditions'.
 pub fn job_graph(spec: &StudySpec) -> Vec<StageNode> {
+    job_graph_as(spec, Granularity::Stages)
+}
+
+/// [`job_graph`] cut at `granularity`: with [`Granularity::Conditions`] each
+/// condition's graph is one [`Stage::Condition`] node (an external analysis stays
+/// its one `external` node).
+pub fn job_graph_as(spec: &StudySpec, granularity: Granularity) -> Vec<StageNode> {
+    let condition_graph = |one: &StudySpec| match (granularity, &one.analysis) {
+        (Granularity::Conditions, AnalysisChoice::Builtin) => vec![StageNode {
+            stage: Stage::Condition,
+            parents: vec![],
+            condition: None,
+        }],
+        _ => condition_graph(one),
+    };
     if !spec.has_conditions() {
         return condition_graph(spec);
     }

@@ -48,6 +48,7 @@ fn jobs_and_leases_have_the_documented_shape() {
         kinds: vec![JobKind::Trim, JobKind::Assemble, JobKind::External],
         max_jobs: None,
         analysis: None,
+        slots: None,
     };
     assert_eq!(
         round_trip(&req)["kinds"],
@@ -63,6 +64,7 @@ fn jobs_and_leases_have_the_documented_shape() {
     let batch = LeaseRequest {
         max_jobs: Some(8),
         analysis: None,
+        slots: None,
         ..req.clone()
     };
     assert_eq!(round_trip(&batch)["max_jobs"], 8);

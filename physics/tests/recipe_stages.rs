@@ -8,7 +8,8 @@ mod common;
 use std::collections::BTreeMap;
 
 use rotor_api::{
-    Design, DesignPhase, Evaluation, JobInput, Stage, StudySpec, job_graph, jobs::StudyId,
+    Design, DesignPhase, Evaluation, Granularity, JobInput, Stage, StudySpec, job_graph_as,
+    jobs::StudyId,
 };
 use rotor_physics::recipe::{
     DesignContext, Diagnostics, PerturbStageOutput, RecipeError, TrimStageOutput, evaluate,
@@ -29,7 +30,12 @@ fn design(variables: &[(&str, f64)]) -> Design {
 /// Runs the job graph as the coordinator does: each job's input and output cross
 /// the wire as JSON text.
 fn staged(spec: &StudySpec, design: &Design) -> Evaluation {
-    let graph = job_graph(spec);
+    staged_as(spec, design, Granularity::Stages)
+}
+
+/// [`staged`] with the graph cut at `granularity`.
+fn staged_as(spec: &StudySpec, design: &Design, granularity: Granularity) -> Evaluation {
+    let graph = job_graph_as(spec, granularity);
     let mut outputs: Vec<String> = Vec::new();
     for node in &graph {
         // A condition's job runs on that condition's study, as the coordinator
@@ -53,6 +59,37 @@ fn staged(spec: &StudySpec, design: &Design) -> Evaluation {
         outputs.push(serde_json::to_string(&out).unwrap());
     }
     serde_json::from_str(outputs.last().unwrap()).unwrap()
+}
+
+/// One job per condition (`Granularity::Conditions`: 1 job for case 1, 4 and a
+/// `combine` for case 4) gives the 13-jobs-per-condition graph's evaluation as the
+/// same JSON text, for the baseline design and another one (whose trim job takes
+/// the baseline's root loads).
+#[test]
+fn one_job_per_condition_gives_the_staged_graph_bit_for_bit() {
+    for file in ["case1-soft-inplane.toml", "case4-speed-range.toml"] {
+        let spec = common::study(file);
+        for d in [
+            design(&[]),
+            design(&[("gj", 0.9), ("x_i", 0.01), ("x_a", -0.02)]),
+        ] {
+            let graph = job_graph_as(&spec, Granularity::Conditions);
+            let conditions = spec.conditions.len().max(1);
+            assert_eq!(
+                graph.iter().filter(|n| n.stage == Stage::Condition).count(),
+                conditions,
+                "{file}"
+            );
+            let whole = staged_as(&spec, &d, Granularity::Conditions);
+            let stages = staged(&spec, &d);
+            assert_eq!(
+                serde_json::to_string(&whole).unwrap(),
+                serde_json::to_string(&stages).unwrap(),
+                "{file}, {:?}",
+                d.variables
+            );
+        }
+    }
 }
 
 /// Case 4 (four flight conditions, worst case): the staged graph of 53 jobs gives

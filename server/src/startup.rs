@@ -53,6 +53,11 @@ pub struct ServerConfig {
     pub header_timeout_ms: u64,
     /// Longest wait for a request body (ms).
     pub body_timeout_ms: u64,
+    /// How a new design's built-in analysis is cut into jobs: `auto` (one job
+    /// per flight condition when the ready jobs fill the slots of the workers
+    /// seen lately, else 13 per condition), `stages` or `conditions`. The results
+    /// are the same bit for bit.
+    pub job_granularity: crate::scheduler::granularity::GranularityPolicy,
 }
 
 impl Default for ServerConfig {
@@ -74,6 +79,7 @@ impl Default for ServerConfig {
             max_connections: None,
             header_timeout_ms: 20_000,
             body_timeout_ms: 30_000,
+            job_granularity: Default::default(),
         }
     }
 }
@@ -107,6 +113,7 @@ impl ServerConfig {
             lease_ttl: Duration::from_millis(self.lease_ttl_ms.max(1)),
             max_attempts: self.max_attempts.max(1),
             max_lease_wait: Duration::from_millis(self.max_lease_wait_ms),
+            granularity: self.job_granularity,
         }
     }
 }

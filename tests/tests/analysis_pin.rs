@@ -115,6 +115,7 @@ fn a_result_of_another_build_is_refused_after_the_pin() {
         kinds: vec![],
         max_jobs: None,
         analysis: Some(build.into()),
+        slots: None,
     };
     let wait = Duration::from_millis(500);
     let x = client.lease(&req("wx", "build-x"), wait).unwrap().unwrap();
@@ -165,6 +166,7 @@ fn an_unversioned_result_pins_nothing_and_an_admin_unpins() {
         kinds: vec![],
         max_jobs: None,
         analysis: build.map(str::to_string),
+        slots: None,
     };
     let wait = Duration::from_millis(500);
     let u = client.lease(&req("wu", None), wait).unwrap().unwrap();

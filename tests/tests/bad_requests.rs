@@ -168,6 +168,7 @@ fn bad_requests_are_refused_and_change_nothing() {
         kinds: vec![],
         max_jobs: None,
         analysis: None,
+        slots: None,
     };
     let lease = good
         .lease(&req, Duration::from_secs(2))

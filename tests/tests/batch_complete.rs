@@ -16,6 +16,7 @@ fn worker() -> LeaseRequest {
         kinds: vec![],
         max_jobs: None,
         analysis: None,
+        slots: None,
     }
 }
 

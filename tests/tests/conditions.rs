@@ -1,7 +1,8 @@
 //! A study over several flight conditions through the real coordinator and two
-//! real workers: each condition's 13 jobs and one `combine`, the constraints named
-//! `name@condition`, the worst-case objective fitted term by term, and every
-//! condition of design 0 equal bit for bit to that condition evaluated alone.
+//! real workers: each condition's 13 jobs (or one `condition` job once the workers
+//! are known) and one `combine`, the constraints named `name@condition`, the
+//! worst-case objective fitted term by term, and every condition of design 0 (and
+//! design 4, cut per condition) equal bit for bit to the in-process evaluation.
 
 use rotor_api::StudySpec;
 use rotor_api::client::Client;
@@ -95,6 +96,29 @@ fn a_two_condition_study_runs_condition_by_condition_then_combines() {
         .filter(|a| a["function"]["function"] == "objective_term")
         .count();
     assert_eq!(terms, 2, "{fits:?}");
+
+    // Designs 0-3 came with the study, before any worker asked: 13 jobs per
+    // condition. Design 4 came when two one-slot workers were asking, which its two
+    // conditions fill (`job_granularity = "auto"`): one `condition` job each. Its
+    // evaluation is the in-process one bit for bit all the same.
+    let kinds: Vec<&str> = d4["jobs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| j["kind"].as_str().unwrap())
+        .collect();
+    assert_eq!(kinds, ["condition", "condition", "combine"]);
+    let x4: std::collections::BTreeMap<String, f64> =
+        serde_json::from_value(d4["variables"].clone()).unwrap();
+    let local = rotor_physics::recipe::evaluate(&spec, &x4).unwrap();
+    assert_eq!(
+        d4["evaluation"]["objective"].as_f64().unwrap().to_bits(),
+        local.objective.to_bits()
+    );
+    assert_eq!(
+        d4["evaluation"]["diagnostics"],
+        serde_json::to_value(&local.diagnostics).unwrap()
+    );
 
     // Each condition of design 0 is that condition's study evaluated alone.
     let d0: serde_json::Value = client

@@ -179,6 +179,7 @@ fn at_the_limit_with_every_connection_busy_a_new_one_gets_503() {
                     kinds: vec![rotor_api::JobKind::Trim],
                     max_jobs: None,
                     analysis: None,
+                    slots: None,
                 };
                 c.lease(&req, Duration::from_millis(3_000))
             })

@@ -57,6 +57,7 @@ fn worker(k: usize) -> LeaseRequest {
         kinds: vec![],
         max_jobs: None,
         analysis: None,
+        slots: None,
     }
 }
 

@@ -19,6 +19,7 @@ fn lease(client: &Client, kind: JobKind) -> Lease {
         kinds: vec![kind],
         max_jobs: None,
         analysis: Some("test-build".into()),
+        slots: None,
     };
     client
         .lease(&req, Duration::from_secs(5))

@@ -70,6 +70,7 @@ fn a_job_whose_leases_keep_expiring_fails_its_design() {
         kinds: vec![],
         max_jobs: None,
         analysis: None,
+        slots: None,
     };
     // Design 0's job, leased and abandoned twice.
     for attempt in 1..=2 {

@@ -30,7 +30,7 @@ pub fn check_stage_output(stage: Stage, output: &serde_json::Value) -> Result<()
         }
         // An evaluation: its shape here; the last job's is checked against the
         // study's constraint names by the coordinator, a condition's by `combine`.
-        Stage::Assemble | Stage::External | Stage::Combine => {
+        Stage::Assemble | Stage::External | Stage::Combine | Stage::Condition => {
             decode::<rotor_api::Evaluation>(output).map(|_| ())
         }
     }

@@ -137,6 +137,25 @@ pub fn run_stage_with(
                 .map_err(|e| bad(e.to_string()))?;
             to_json("evaluation", &combined)
         }
+        Stage::Condition => {
+            if !input.parents.is_empty() {
+                return Err(bad(format!(
+                    "{} parent outputs; a whole condition's evaluation has none",
+                    input.parents.len()
+                )));
+            }
+            if study.has_conditions() {
+                return Err(bad(
+                    "a condition job runs on one condition's study, not on the whole \
+                     multi-condition study"
+                        .into(),
+                ));
+            }
+            to_json(
+                "evaluation",
+                &evaluate_with(&study, &input.design.variables, shared)?,
+            )
+        }
         Stage::Trim => {
             if !input.parents.is_empty() {
                 return Err(bad(format!(
@@ -204,11 +223,21 @@ pub fn evaluate(
     spec: &StudySpec,
     variables: &BTreeMap<String, f64>,
 ) -> Result<Evaluation, RecipeError> {
+    evaluate_with(spec, variables, &Fresh)
+}
+
+/// [`evaluate`] with the design's set-up and the baseline root loads from `shared`
+/// (a worker's cache): the output of a [`Stage::Condition`] job.
+pub fn evaluate_with(
+    spec: &StudySpec,
+    variables: &BTreeMap<String, f64>,
+    shared: &impl SharedInputs,
+) -> Result<Evaluation, RecipeError> {
     if spec.has_conditions() {
         // Each condition's `evaluate` already hands its evaluation through JSON.
         let evaluations = (0..spec.conditions.len())
             .filter_map(|i| spec.at_condition(i))
-            .map(|one| evaluate(&one, variables))
+            .map(|one| evaluate_with(&one, variables, shared))
             .collect::<Result<Vec<Evaluation>, RecipeError>>()?;
         let combined = rotor_api::conditions::combine(spec, &evaluations).map_err(|e| {
             RecipeError::BadInput {
@@ -219,8 +248,11 @@ pub fn evaluate(
         let json = to_json("evaluation", &combined)?;
         return from_json("evaluation", &json);
     }
-    let ctx = DesignContext::new(spec, variables)?;
-    let trim_json = to_json("trim stage output", &trim_stage(&ctx)?)?;
+    let ctx = shared.context(spec, variables)?;
+    let trim_json = to_json(
+        "trim stage output",
+        &trim_stage_with(&ctx, |s| shared.baseline_loads(s))?,
+    )?;
     let trim: TrimStageOutput = from_json("trim stage output", &trim_json)?;
     let stability_json = to_json("stability stage output", &stability_stage(&ctx, &trim)?)?;
     let stability: StabilityStageOutput = from_json("stability stage output", &stability_json)?;

@@ -48,6 +48,11 @@ struct Args {
     /// Attempts per job before it fails.
     #[arg(long)]
     max_attempts: Option<u32>,
+    /// How a new design is cut into jobs: auto (one job per flight condition when
+    /// the ready jobs fill the workers' slots), stages (13 per condition) or
+    /// conditions (one per condition). The results are the same bit for bit.
+    #[arg(long, value_name = "auto|stages|conditions")]
+    job_granularity: Option<rotor_server::scheduler::granularity::GranularityPolicy>,
     /// Largest request body (bytes), except job results.
     #[arg(long)]
     max_body_bytes: Option<usize>,
@@ -113,6 +118,9 @@ async fn main() -> anyhow::Result<()> {
     }
     if let Some(v) = a.max_attempts {
         cfg.max_attempts = v;
+    }
+    if let Some(v) = a.job_granularity {
+        cfg.job_granularity = v;
     }
     if let Some(v) = a.max_body_bytes {
         cfg.max_body_bytes = v;

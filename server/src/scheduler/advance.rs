@@ -7,14 +7,14 @@
 //! study (`[sweep]`) calls [`crate::sweep::step`] in the optimizer's place, under
 //! the same rules: all its designs at creation, then waits, then the end.
 
-use rotor_api::{Design, DesignPhase, JobState, StudyPhase, StudySpec, StudyState, job_graph};
+use rotor_api::{Design, DesignPhase, JobState, StudyPhase, StudySpec, StudyState, job_graph_as};
 use serde_json::json;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use super::live::{LiveDesign, LiveJob, LiveState};
 use super::state::{Effects, OpenStudy};
-use super::{SchedError, Scheduler, now_ms};
+use super::{SchedError, Scheduler, granularity, locked, now_ms};
 use crate::optimize::{self, Evaluated, Outcome, Proposal};
 use crate::store::{Conn, designs, jobs, steps, studies};
 use crate::{study_problem, sweep};
@@ -204,6 +204,27 @@ impl Scheduler {
         Ok(())
     }
 
+    /// The granularity of a design of `spec` added now: the jobs ready counted with
+    /// those of the designs added earlier in the same transaction (`fx`).
+    fn granularity_of_new(&self, spec: &StudySpec, fx: &Effects) -> rotor_api::Granularity {
+        let policy = self.config.granularity;
+        if policy != granularity::GranularityPolicy::Auto {
+            return granularity::choose(policy, spec, 0, None);
+        }
+        let pending: usize = fx
+            .new_designs
+            .iter()
+            .map(|(_, jobs)| {
+                jobs.iter()
+                    .filter(|j| matches!(j.state, LiveState::Ready))
+                    .count()
+            })
+            .sum();
+        let ready = locked(&self.live).ready_count() + pending;
+        let slots = locked(&self.fleet).slots(std::time::Instant::now());
+        granularity::choose(policy, spec, ready, slots)
+    }
+
     /// Inserts design `idx` (with a sweep design's study-file `parameters`) and its
     /// job graph (roots ready).
     #[allow(clippy::too_many_arguments)]
@@ -244,7 +265,7 @@ impl Scheduler {
         let params = parse_parameters(params_json.as_deref())?;
         let design = wire_parts(&spec, &st.id, idx, &values, &params, phase, seq)?;
         let study: Arc<str> = Arc::from(st.id.as_str());
-        let graph = job_graph(&spec);
+        let graph = job_graph_as(&spec, self.granularity_of_new(&spec, fx));
         let last = graph.len().saturating_sub(1);
         let mut live_jobs = Vec::with_capacity(graph.len());
         for (n, node) in graph.iter().enumerate() {

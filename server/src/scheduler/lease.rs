@@ -97,6 +97,7 @@ impl Scheduler {
         max_jobs: usize,
         wait: Duration,
     ) -> Result<Vec<Lease>, SchedError> {
+        locked(&self.fleet).saw(req, Instant::now());
         let deadline = Instant::now() + wait.min(self.config.max_lease_wait);
         loop {
             let notified = self.ready.notified();

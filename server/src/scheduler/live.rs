@@ -115,6 +115,11 @@ pub(crate) struct Live {
 }
 
 impl Live {
+    /// The number of jobs ready for a worker, over every study.
+    pub fn ready_count(&self) -> usize {
+        self.ready.values().map(BTreeSet::len).sum()
+    }
+
     /// Adds a design and its unfinished jobs (`jobs` by node; done nodes absent).
     pub fn add_design(&mut self, design: LiveDesign, jobs: Vec<LiveJob>) {
         let Some(first) = jobs.first() else {

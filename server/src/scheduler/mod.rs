@@ -12,6 +12,7 @@
 
 mod advance;
 mod complete;
+pub mod granularity;
 mod lease;
 mod live;
 mod state;
@@ -42,6 +43,8 @@ pub struct SchedulerConfig {
     pub max_attempts: u32,
     /// Longest long-poll wait of a lease request.
     pub max_lease_wait: Duration,
+    /// How a new design's built-in analysis is cut into jobs.
+    pub granularity: granularity::GranularityPolicy,
 }
 
 impl Default for SchedulerConfig {
@@ -50,6 +53,7 @@ impl Default for SchedulerConfig {
             lease_ttl: Duration::from_secs(30),
             max_attempts: 3,
             max_lease_wait: Duration::from_secs(5),
+            granularity: granularity::GranularityPolicy::Auto,
         }
     }
 }
@@ -105,6 +109,8 @@ pub struct Scheduler {
     unflushed: Mutex<BTreeMap<&'static str, f64>>,
     /// Completions waiting to be stored together.
     completions: Mutex<Vec<complete::PendingCompletion>>,
+    /// The workers that asked for jobs lately (for the granularity of new designs).
+    fleet: Mutex<granularity::Fleet>,
 }
 
 fn locked<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
@@ -132,6 +138,7 @@ impl Scheduler {
             cache: Mutex::new(HashMap::new()),
             unflushed: Mutex::new(BTreeMap::new()),
             completions: Mutex::new(Vec::new()),
+            fleet: Mutex::new(granularity::Fleet::default()),
         })
     }
 
@@ -299,7 +306,11 @@ impl Scheduler {
                 continue;
             };
             let all = jobs::of_design(&mut tx, &study, idx).await?;
-            let graph = rotor_api::job_graph(&spec);
+            let cut = rotor_api::Granularity::of_stages(
+                all.iter()
+                    .filter_map(|j| serde_json::from_str(&j.stage).ok()),
+            );
+            let graph = rotor_api::job_graph_as(&spec, cut);
             let study: Arc<str> = Arc::from(study.as_str());
             let mut live_jobs = Vec::new();
             for j in &all {

@@ -44,6 +44,7 @@ async fn a_sweep_runs_every_design_and_goes_on_past_a_failure() {
         kinds: vec![],
         max_jobs: Some(8),
         analysis: None,
+        slots: None,
     };
     let leases = sched.lease_many(&req, 8, Duration::ZERO).await.unwrap();
     assert_eq!(leases.len(), 3, "the three designs are ready at once");
@@ -116,6 +117,7 @@ async fn a_restart_keeps_each_designs_parameters() {
         kinds: vec![],
         max_jobs: Some(8),
         analysis: None,
+        slots: None,
     };
     let leases = sched.lease_many(&req, 8, Duration::ZERO).await.unwrap();
     assert_eq!(leases.len(), 3);

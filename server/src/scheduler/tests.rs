@@ -81,6 +81,7 @@ async fn completions_queued_behind_the_lock_are_stored_together() {
             kinds: vec![],
             max_jobs: None,
             analysis: None,
+            slots: None,
         };
         let l = sched.lease(&req, Duration::ZERO).await.unwrap();
         leases.push((l.expect("the four given designs are ready at once"), w));

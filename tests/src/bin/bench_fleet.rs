@@ -201,6 +201,7 @@ fn worker(
         kinds: vec![],
         max_jobs: None,
         analysis: Some("fleet-sim".into()),
+        slots: None,
     };
     let mut running: Vec<(Instant, Instant, JobResult)> = Vec::new();
     let mut t = Tally {

@@ -90,6 +90,7 @@ fn run(workers: usize, jobs: usize, max_jobs: u32, batch: bool) -> (f64, Vec<f64
                     kinds: vec![],
                     max_jobs: None,
                     analysis: None,
+                    slots: None,
                 };
                 let mut lat = Vec::new();
                 let mut clat = Vec::new();

@@ -334,6 +334,7 @@ fn lease_loop(
         JobKind::Perturb,
         JobKind::Assemble,
         JobKind::Combine,
+        JobKind::Condition,
     ];
     if !opts.config.commands.is_empty() {
         kinds.push(JobKind::External);
@@ -343,6 +344,7 @@ fn lease_loop(
         kinds,
         max_jobs: None,
         analysis: Some(opts.analysis_id.clone()),
+        slots: Some(opts.concurrency.max(1) as u32),
     };
     let mut backoff = Backoff::new();
     let capacity = opts.concurrency.max(1) + opts.prefetch;

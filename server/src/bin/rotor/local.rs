@@ -1,6 +1,7 @@
 //! A coordinator in this process, on a free local port: what `rotor run` and
 //! `rotor show` talk to over HTTP.
 
+use rotor_server::scheduler::granularity::GranularityPolicy;
 use rotor_server::startup::{Coordinator, ServerConfig};
 use std::path::Path;
 
@@ -15,13 +16,18 @@ pub struct Local {
 
 impl Local {
     /// Starts a coordinator on `db` (127.0.0.1, free port, a fresh random token).
-    pub fn start(db: &Path, lease_ttl_ms: u64) -> anyhow::Result<Self> {
+    pub fn start(
+        db: &Path,
+        lease_ttl_ms: u64,
+        job_granularity: GranularityPolicy,
+    ) -> anyhow::Result<Self> {
         let token = uuid::Uuid::new_v4().simple().to_string();
         let cfg = ServerConfig {
             bind: ([127, 0, 0, 1], 0).into(),
             db: db.to_path_buf(),
             token: Some(token.clone()),
             lease_ttl_ms,
+            job_granularity,
             ..ServerConfig::default()
         };
         let rt = tokio::runtime::Builder::new_multi_thread()
@@ -76,7 +82,7 @@ impl Source {
             return f(&client, &url);
         };
         anyhow::ensure!(db.is_file(), "no database at {}", db.display());
-        let local = Local::start(db, 30_000)?;
+        let local = Local::start(db, 30_000, GranularityPolicy::default())?;
         let client = rotor_api::client::Client::new(&local.url, Some(local.token.clone()));
         let result = f(&client, &db.display().to_string());
         local.stop();

@@ -66,6 +66,11 @@ struct RunArgs {
     /// Lease duration (ms).
     #[arg(long, default_value_t = 30_000)]
     lease_ttl_ms: u64,
+    /// How each design is cut into jobs: auto (one job per flight condition
+    /// when the queue fills the workers, else 13 per condition), stages or
+    /// conditions. The results are the same bit for bit.
+    #[arg(long, value_name = "auto|stages|conditions", default_value = "auto")]
+    job_granularity: rotor_server::scheduler::granularity::GranularityPolicy,
     /// No progress bar (for scripts and CI).
     #[arg(long)]
     quiet: bool,
@@ -159,7 +164,7 @@ fn run(a: RunArgs) -> anyhow::Result<i32> {
         .try_init();
 
     let worker = worker_binary()?;
-    let local = Local::start(&db, a.lease_ttl_ms)?;
+    let local = Local::start(&db, a.lease_ttl_ms, a.job_granularity)?;
     let (url, token) = (local.url.clone(), local.token.clone());
 
     let mut children = Vec::new();
