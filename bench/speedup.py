@@ -163,8 +163,12 @@ def main():
         m2 = statistics.median(w for w, _ in walls[(p, 2)])
         b2 = statistics.median(b for _, b in walls[(p, 2)])
         b1 = statistics.median(b for _, b in walls[(p, 1)])
+        # Paired: each round's 1-worker run against the 2-worker run right after
+        # it, so a slow drift of the machine's load falls on both.
+        paired = statistics.median(w1 / w2 for (w1, _), (w2, _) in
+                                   zip(walls[(p, 1)], walls[(p, 2)]))
         print(f"{label}median study time: 1 worker {m1:.2f} s, 2 workers {m2:.2f} s; "
-              f"ratio {m1 / m2:.2f}x")
+              f"ratio {m1 / m2:.2f}x; median of the rounds' ratios {paired:.2f}x")
         print(f"{label}median bound: 1 worker {b1:.2f} s, 2 workers {b2:.2f} s; "
               f"2-worker run at {m2 / b2:.2f}x its bound; bound ratio {m1 / b2:.2f}x")
     try:

@@ -425,8 +425,9 @@ enum Outcome {
     Failure { reason: String, retryable: bool },
 }
 
-fn execute(opts: &ServiceOptions, lease: &Lease) -> Outcome {
-    let input: JobInput = match serde_json::from_value(lease.job.input.clone()) {
+/// Runs a job from its `input` (the lease's, moved out of it).
+fn execute(opts: &ServiceOptions, input: serde_json::Value) -> Outcome {
+    let input: JobInput = match serde_json::from_value(input) {
         Ok(i) => i,
         Err(e) => {
             return Outcome::Failure {
@@ -482,16 +483,18 @@ fn run_job(
     client: &Client,
     opts: &ServiceOptions,
     worker_id: &WorkerId,
-    lease: Lease,
+    mut lease: Lease,
     stop: &AtomicBool,
 ) -> Option<Finished> {
     let started = Instant::now();
     let (tx, rx) = mpsc::channel();
     {
         let opts = opts.clone();
-        let lease = lease.clone();
+        // The input is the job's only large part (a perturbation's carries the trim
+        // output, a combine its conditions' evaluations): moved, not copied.
+        let input = std::mem::take(&mut lease.job.input);
         std::thread::spawn(move || {
-            let _ = tx.send(execute(&opts, &lease));
+            let _ = tx.send(execute(&opts, input));
         });
     }
     let beat = Duration::from_millis((lease.ttl_ms / 3).max(10));
