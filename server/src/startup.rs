@@ -54,9 +54,9 @@ pub struct ServerConfig {
     /// Longest wait for a request body (ms).
     pub body_timeout_ms: u64,
     /// How a new design's built-in analysis is cut into jobs: `auto` (one job
-    /// per flight condition when the ready jobs fill the slots of the workers
-    /// seen lately, else 13 per condition), `stages` or `conditions`. The results
-    /// are the same bit for bit.
+    /// per flight condition when the conditions in flight fill the slots of the
+    /// workers seen lately, or those are more than 8; else 13 per condition),
+    /// `stages` or `conditions`. The results are the same bit for bit.
     pub job_granularity: crate::scheduler::granularity::GranularityPolicy,
 }
 

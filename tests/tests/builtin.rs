@@ -9,10 +9,12 @@ use std::time::Duration;
 #[test]
 fn a_builtin_study_flows_through_the_job_graph() {
     let dir = tempfile::tempdir().unwrap();
+    // The per-stage graph (the default `auto` cuts a design submitted before any
+    // worker asks into one job).
     let server = Server::start(
         &dir.path().join("builtin.db"),
         "builtin-token-0123456789",
-        &[],
+        &["--job-granularity", "stages"],
     );
     let client = Client::new(&server.url, Some("builtin-token-0123456789".into()));
     let mut spec = case1();

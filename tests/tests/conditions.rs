@@ -1,8 +1,8 @@
 //! A study over several flight conditions through the real coordinator and two
-//! real workers: each condition's 13 jobs (or one `condition` job once the workers
-//! are known) and one `combine`, the constraints named `name@condition`, the
-//! worst-case objective fitted term by term, and every condition of design 0 (and
-//! design 4, cut per condition) equal bit for bit to the in-process evaluation.
+//! real workers: each condition's 13 jobs and one `combine`, the constraints named
+//! `name@condition`, the worst-case objective fitted term by term, every condition
+//! of design 0 equal bit for bit to that condition evaluated alone, and the same
+//! study cut one `condition` job per condition giving every design bit for bit.
 
 use rotor_api::StudySpec;
 use rotor_api::client::Client;
@@ -29,7 +29,12 @@ fn two_speeds() -> StudySpec {
 #[test]
 fn a_two_condition_study_runs_condition_by_condition_then_combines() {
     let dir = tempfile::tempdir().unwrap();
-    let server = Server::start(&dir.path().join("conditions.db"), TOKEN, &[]);
+    // 13 jobs per condition here; the same study cut one job per condition, below.
+    let server = Server::start(
+        &dir.path().join("conditions.db"),
+        TOKEN,
+        &["--job-granularity", "stages"],
+    );
     let client = Client::new(&server.url, Some(TOKEN.into()));
     let spec = two_speeds();
 
@@ -97,29 +102,6 @@ fn a_two_condition_study_runs_condition_by_condition_then_combines() {
         .count();
     assert_eq!(terms, 2, "{fits:?}");
 
-    // Designs 0-3 came with the study, before any worker asked: 13 jobs per
-    // condition. Design 4 came when two one-slot workers were asking, which its two
-    // conditions fill (`job_granularity = "auto"`): one `condition` job each. Its
-    // evaluation is the in-process one bit for bit all the same.
-    let kinds: Vec<&str> = d4["jobs"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|j| j["kind"].as_str().unwrap())
-        .collect();
-    assert_eq!(kinds, ["condition", "condition", "combine"]);
-    let x4: std::collections::BTreeMap<String, f64> =
-        serde_json::from_value(d4["variables"].clone()).unwrap();
-    let local = rotor_physics::recipe::evaluate(&spec, &x4).unwrap();
-    assert_eq!(
-        d4["evaluation"]["objective"].as_f64().unwrap().to_bits(),
-        local.objective.to_bits()
-    );
-    assert_eq!(
-        d4["evaluation"]["diagnostics"],
-        serde_json::to_value(&local.diagnostics).unwrap()
-    );
-
     // Each condition of design 0 is that condition's study evaluated alone.
     let d0: serde_json::Value = client
         .get_json(&format!("/v1/studies/{id}/designs/0"))
@@ -134,6 +116,43 @@ fn a_two_condition_study_runs_condition_by_condition_then_combines() {
         assert_eq!(
             there["objective"].as_f64().unwrap().to_bits(),
             alone.objective.to_bits()
+        );
+    }
+
+    // The same study on a coordinator that cuts every design one job per condition
+    // (`condition` jobs, then `combine`): the same designs, every number bit for bit.
+    let other = Server::start(
+        &dir.path().join("per-condition.db"),
+        TOKEN,
+        &["--job-granularity", "conditions"],
+    );
+    let oc = Client::new(&other.url, Some(TOKEN.into()));
+    let id2 = oc.create_study(&spec).unwrap().id;
+    let _w3 = Worker::start(&other.url, TOKEN, &cfg, 1);
+    let _w4 = Worker::start(&other.url, TOKEN, &cfg, 1);
+    let s2 = wait_over(&oc, &id2, Duration::from_secs(300));
+    assert_eq!(s2.designs_evaluated, 5, "{s2:?}");
+    let per_condition = oc.designs(&id2).unwrap();
+    for (a, b) in designs.iter().zip(&per_condition) {
+        let da: serde_json::Value = client
+            .get_json(&format!("/v1/studies/{id}/designs/{}", a.index))
+            .unwrap();
+        let db: serde_json::Value = oc
+            .get_json(&format!("/v1/studies/{id2}/designs/{}", b.index))
+            .unwrap();
+        let kinds: Vec<&str> = db["jobs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|j| j["kind"].as_str().unwrap())
+            .collect();
+        assert_eq!(kinds, ["condition", "condition", "combine"]);
+        assert_eq!(da["variables"], db["variables"], "design {}", a.index);
+        assert_eq!(
+            serde_json::to_string(&da["evaluation"]).unwrap(),
+            serde_json::to_string(&db["evaluation"]).unwrap(),
+            "design {}",
+            a.index
         );
     }
 }

@@ -57,7 +57,13 @@ fn refused(client: &Client, r: &rotor_api::JobResult) -> String {
 #[test]
 fn a_malformed_trim_output_is_a_failed_attempt_and_then_fails_the_design() {
     let dir = tempfile::tempdir().unwrap();
-    let server = Server::start(&dir.path().join("trim.db"), TOKEN, &[]);
+    // A trim job to answer: the per-stage graph (`auto` would cut a design
+    // submitted before any worker asks into one job).
+    let server = Server::start(
+        &dir.path().join("trim.db"),
+        TOKEN,
+        &["--job-granularity", "stages"],
+    );
     let client = Client::new(&server.url, Some(TOKEN.into()));
     let id = client.create_study(&case1()).unwrap().id;
     let first = lease(&client, JobKind::Trim);

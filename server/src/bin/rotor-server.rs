@@ -49,8 +49,9 @@ struct Args {
     #[arg(long)]
     max_attempts: Option<u32>,
     /// How a new design is cut into jobs: auto (one job per flight condition when
-    /// the ready jobs fill the workers' slots), stages (13 per condition) or
-    /// conditions (one per condition). The results are the same bit for bit.
+    /// the conditions in flight fill the workers' slots, or beyond 8 slots),
+    /// stages (13 per condition) or conditions (one per condition). The results
+    /// are the same bit for bit.
     #[arg(long, value_name = "auto|stages|conditions")]
     job_granularity: Option<rotor_server::scheduler::granularity::GranularityPolicy>,
     /// Largest request body (bytes), except job results.

@@ -204,25 +204,18 @@ impl Scheduler {
         Ok(())
     }
 
-    /// The granularity of a design of `spec` added now: the jobs ready counted with
-    /// those of the designs added earlier in the same transaction (`fx`).
+    /// The granularity of a design of `spec` added now: the conditions with work
+    /// left counted with those of the designs added earlier in the same
+    /// transaction (`fx`).
     fn granularity_of_new(&self, spec: &StudySpec, fx: &Effects) -> rotor_api::Granularity {
         let policy = self.config.granularity;
         if policy != granularity::GranularityPolicy::Auto {
             return granularity::choose(policy, spec, 0, None);
         }
-        let pending: usize = fx
-            .new_designs
-            .iter()
-            .map(|(_, jobs)| {
-                jobs.iter()
-                    .filter(|j| matches!(j.state, LiveState::Ready))
-                    .count()
-            })
-            .sum();
-        let ready = locked(&self.live).ready_count() + pending;
+        let pending = super::live::units(fx.new_designs.iter().flat_map(|(_, jobs)| jobs));
+        let in_flight = locked(&self.live).units_in_flight() + pending;
         let slots = locked(&self.fleet).slots(std::time::Instant::now());
-        granularity::choose(policy, spec, ready, slots)
+        granularity::choose(policy, spec, in_flight, slots)
     }
 
     /// Inserts design `idx` (with a sweep design's study-file `parameters`) and its

@@ -3,8 +3,10 @@
 //! middle ones run in parallel, or one job per condition, which costs thirteen
 //! times fewer leases and completions. Both give the same results bit for bit
 //! (`physics/tests/recipe_stages.rs`), so the choice is only about keeping the
-//! workers busy: per-stage jobs when the workers outnumber what is queued, one job
-//! per condition when the queue alone can keep every slot busy.
+//! workers busy: per-stage jobs when the workers outnumber the flight conditions
+//! with work left, one job per condition when those alone can keep every slot
+//! busy. (Not the ready jobs: when the coordinator is what holds the workers
+//! back, the queue is empty because they wait on it, not on work.)
 
 use rotor_api::{Granularity, JobKind, LeaseRequest, StudySpec, study::AnalysisChoice};
 use std::collections::HashMap;
@@ -14,9 +16,11 @@ use std::time::{Duration, Instant};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum GranularityPolicy {
-    /// [`Granularity::Conditions`] when the jobs ready, with the new design's
-    /// conditions, fill every slot of the workers seen lately (all of which lease
-    /// `condition` jobs); else [`Granularity::Stages`].
+    /// [`Granularity::Conditions`] when the conditions with work left (of every
+    /// unfinished design, [`super::live::Live::units_in_flight`]), with the new
+    /// design's, fill every slot of the workers seen lately (at least one slot,
+    /// when none has asked yet), or those are more than [`STAGED_SLOTS_MAX`], all
+    /// of them leasing `condition` jobs; else [`Granularity::Stages`].
     #[default]
     Auto,
     /// Always thirteen jobs per condition.
@@ -39,6 +43,14 @@ impl std::str::FromStr for GranularityPolicy {
         }
     }
 }
+
+/// The most worker slots per-stage jobs are cut for. One slot on per-stage jobs
+/// asks the coordinator for about 150 jobs/s (13 jobs per ~85 ms case-1 design),
+/// and one coordinator on the 2-core machine here stores 1,000-2,000 real jobs/s
+/// (`rotor-bench-fleet`, docs/benchmarks.md §4): beyond about 8 slots the
+/// coordinator, not the work, would keep them waiting, so larger fleets get one
+/// job per condition whatever the queue.
+pub const STAGED_SLOTS_MAX: u32 = 8;
 
 /// A worker is counted for [`Fleet::slots`] this long after its last lease request.
 pub const SEEN_FOR: Duration = Duration::from_secs(30);
@@ -74,23 +86,25 @@ impl Fleet {
     }
 
     /// The slots of the workers seen within [`SEEN_FOR`] of `now`, if every one
-    /// of them leases `condition` jobs (`None` if one does not, or none was seen).
+    /// of them leases `condition` jobs (`None` if one does not; 0 if none was seen,
+    /// e.g. a study submitted before its workers start).
     pub fn slots(&mut self, now: Instant) -> Option<u32> {
         self.seen
             .retain(|_, s| now.saturating_duration_since(s.at) < SEEN_FOR);
-        if self.seen.is_empty() || self.seen.values().any(|s| !s.conditions) {
+        if self.seen.values().any(|s| !s.conditions) {
             return None;
         }
         Some(self.seen.values().map(|s| s.slots).sum())
     }
 }
 
-/// The granularity of a new design of `spec` under `policy`, with `ready` jobs
-/// already waiting for a worker and `slots` from [`Fleet::slots`].
+/// The granularity of a new design of `spec` under `policy`, with `in_flight`
+/// conditions of unfinished designs that have work left and `slots` from
+/// [`Fleet::slots`].
 pub fn choose(
     policy: GranularityPolicy,
     spec: &StudySpec,
-    ready: usize,
+    in_flight: usize,
     slots: Option<u32>,
 ) -> Granularity {
     if !matches!(spec.analysis, AnalysisChoice::Builtin) {
@@ -101,8 +115,12 @@ pub fn choose(
         GranularityPolicy::Conditions => Granularity::Conditions,
         GranularityPolicy::Auto => {
             let units = spec.conditions.len().max(1);
+            // No worker seen yet counts as one slot: until one asks, nothing says
+            // the design's stages would find more workers to share them.
             match slots {
-                Some(n) if ready + units >= n as usize => Granularity::Conditions,
+                Some(n) if n > STAGED_SLOTS_MAX || in_flight + units >= n.max(1) as usize => {
+                    Granularity::Conditions
+                }
                 _ => Granularity::Stages,
             }
         }
@@ -136,7 +154,7 @@ mod tests {
     fn slots_add_up_over_the_workers_seen_lately_that_lease_condition_jobs() {
         let t0 = Instant::now();
         let mut f = Fleet::default();
-        assert_eq!(f.slots(t0), None, "no worker seen");
+        assert_eq!(f.slots(t0), Some(0), "no worker seen");
         f.saw(&req("a", Some(1), true), t0);
         f.saw(&req("b", None, true), t0);
         // b says no slots: its max_jobs (3) counts.
@@ -153,7 +171,7 @@ mod tests {
     }
 
     #[test]
-    fn auto_cuts_per_condition_only_when_the_queue_fills_the_slots() {
+    fn auto_cuts_per_condition_only_when_the_conditions_in_flight_fill_the_slots() {
         let case1 = study("case1-soft-inplane.toml");
         let case4 = study("case4-speed-range.toml");
         let auto = GranularityPolicy::Auto;
@@ -161,13 +179,22 @@ mod tests {
         assert_eq!(choose(auto, &case1, 0, Some(1)), Granularity::Conditions);
         // Two: a lone case-1 design is better cut in stages...
         assert_eq!(choose(auto, &case1, 0, Some(2)), Granularity::Stages);
-        // ... unless another job is waiting already.
+        // ... unless another design is unfinished.
         assert_eq!(choose(auto, &case1, 1, Some(2)), Granularity::Conditions);
         // Case 4's four conditions fill four slots, not five.
         assert_eq!(choose(auto, &case4, 0, Some(4)), Granularity::Conditions);
         assert_eq!(choose(auto, &case4, 0, Some(5)), Granularity::Stages);
-        // Unknown workers: stages, which every worker can run.
+        // More slots than one coordinator can feed with per-stage jobs.
+        let many = STAGED_SLOTS_MAX + 1;
+        assert_eq!(
+            choose(auto, &case1, 0, Some(STAGED_SLOTS_MAX)),
+            Granularity::Stages
+        );
+        assert_eq!(choose(auto, &case1, 0, Some(many)), Granularity::Conditions);
+        // A worker that cannot run `condition` jobs: stages, which every worker can.
         assert_eq!(choose(auto, &case4, 100, None), Granularity::Stages);
+        // No worker seen yet: as one slot.
+        assert_eq!(choose(auto, &case1, 0, Some(0)), Granularity::Conditions);
         let fixed = GranularityPolicy::Stages;
         assert_eq!(choose(fixed, &case4, 100, Some(1)), Granularity::Stages);
         let fixed = GranularityPolicy::Conditions;

@@ -114,10 +114,23 @@ pub(crate) struct Live {
     pins: HashMap<Arc<str>, Arc<str>>,
 }
 
+/// The distinct (study, design, condition) of `jobs`, `combine` jobs left out.
+pub fn units<'a>(jobs: impl IntoIterator<Item = &'a LiveJob>) -> usize {
+    let mut seen = std::collections::HashSet::new();
+    for j in jobs {
+        if j.stage != Stage::Combine {
+            seen.insert((j.study.clone(), j.design_idx, j.condition));
+        }
+    }
+    seen.len()
+}
+
 impl Live {
-    /// The number of jobs ready for a worker, over every study.
-    pub fn ready_count(&self) -> usize {
-        self.ready.values().map(BTreeSet::len).sum()
+    /// The flight conditions of unfinished designs with work left, over every
+    /// study: a condition counts once however many of its jobs are left, a
+    /// `combine` not at all.
+    pub fn units_in_flight(&self) -> usize {
+        units(self.jobs.values())
     }
 
     /// Adds a design and its unfinished jobs (`jobs` by node; done nodes absent).

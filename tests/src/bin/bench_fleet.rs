@@ -2,7 +2,7 @@
 //! how busy can one `rotor-server` keep N cores running S studies?
 //!
 //! `rotor-bench-fleet [--cores 16,64,256,1024] [--studies 32] [--seconds 15]
-//! [--slots-per-worker 8] [--kind optimize|sweep]`
+//! [--slots-per-worker 8] [--kind optimize|sweep] [--granularity auto,stages]`
 //!
 //! It starts `rotor-server` (the one next to this binary) on a temporary SQLite
 //! file and keeps S studies running (case 1 and case 3 alternately; a finished
@@ -16,7 +16,11 @@
 //! coordinator checks their shape), and the assembly answers an analytic
 //! evaluation of the design's variables with the study's constraint names, so the
 //! optimizer moves as it would. `--kind sweep` submits sweeps instead (every
-//! design of a study leasable at once): the coordinator's own limit.
+//! design of a study leasable at once): the coordinator's own limit. The simulated
+//! workers lease every kind, `condition` jobs included (one whole evaluation: the
+//! sum of the stages' durations, answered like the assembly), and say their slots,
+//! so the coordinator's `--job-granularity` (each value of `--granularity`, one
+//! table each, default `auto`) decides how designs are cut.
 //!
 //! For each N it prints the slots' utilization (busy time / (N × window), after a
 //! 2 s warm-up), the bound on it that the studies' own parallelism sets (each
@@ -26,7 +30,7 @@
 //! `cargo build --release -p rotor-e2e -p rotor-server --bins`.
 
 use rotor_api::client::Client;
-use rotor_api::{JobResult, LeaseRequest, Stage, StudySpec};
+use rotor_api::{JobKind, JobResult, LeaseRequest, Stage, StudySpec};
 use rotor_e2e::Server;
 use rotor_physics::recipe::{
     DesignContext, assemble_stage, perturb_stage, stability_stage, trim_stage,
@@ -116,6 +120,7 @@ impl Profile {
             Stage::Trim => self.trim_s,
             Stage::Stability => self.stability_s,
             Stage::Perturb { index } => self.perturb_s[index as usize],
+            Stage::Condition => self.design().0,
             _ => self.assemble_s,
         }
     }
@@ -183,6 +188,8 @@ fn cpu_seconds(pid: u32) -> f64 {
 struct Tally {
     busy_s: f64,
     jobs: usize,
+    /// Designs evaluated (their `assemble` or `condition` job done).
+    designs: usize,
     lease_s: Vec<f64>,
 }
 
@@ -198,27 +205,30 @@ fn worker(
     let c = Client::new(&url, Some(TOKEN.into()));
     let req = LeaseRequest {
         worker_id: format!("sim-{id}").into(),
-        kinds: vec![],
+        kinds: JobKind::ALL.to_vec(),
         max_jobs: None,
         analysis: Some("fleet-sim".into()),
-        slots: None,
+        slots: Some(slots as u32),
     };
-    let mut running: Vec<(Instant, Instant, JobResult)> = Vec::new();
+    let mut running: Vec<(Instant, Instant, JobResult, bool)> = Vec::new();
     let mut t = Tally {
         busy_s: 0.0,
         jobs: 0,
+        designs: 0,
         lease_s: Vec::new(),
     };
     while !stop.load(Ordering::Relaxed) {
         let now = Instant::now();
-        let (done, still): (Vec<_>, Vec<_>) = running.into_iter().partition(|(_, f, _)| *f <= now);
+        let (done, still): (Vec<_>, Vec<_>) =
+            running.into_iter().partition(|(_, f, _, _)| *f <= now);
         running = still;
         if !done.is_empty() {
-            let results: Vec<JobResult> = done.iter().map(|(_, _, r)| r.clone()).collect();
+            let results: Vec<JobResult> = done.iter().map(|(_, _, r, _)| r.clone()).collect();
             if c.complete_batch(&results).is_err() {
                 break;
             }
-            for (s, f, _) in &done {
+            for (s, f, _, last) in &done {
+                t.designs += usize::from(*last);
                 let (a, b) = ((*s).max(window.0), (*f).min(window.1));
                 if b > a {
                     t.busy_s += (b - a).as_secs_f64();
@@ -227,7 +237,7 @@ fn worker(
             }
         }
         let free = slots - running.len();
-        let next = running.iter().map(|(_, f, _)| *f).min();
+        let next = running.iter().map(|(_, f, _, _)| *f).min();
         if free == 0 {
             if let Some(f) = next {
                 std::thread::sleep(f.saturating_duration_since(Instant::now()));
@@ -267,6 +277,7 @@ fn worker(
                     output,
                     run_us: None,
                 },
+                matches!(stage, Stage::Assemble | Stage::Condition),
             ));
         }
     }
@@ -317,6 +328,11 @@ fn main() {
             std::process::exit(2);
         }
     };
+    let granularities: Vec<String> = arg(&args, "--granularity")
+        .unwrap_or("auto")
+        .split(',')
+        .map(|g| g.trim().to_string())
+        .collect();
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     let profiles: Vec<(String, Profile)> = ["case1-soft-inplane.toml", "case3-starting-set.toml"]
         .iter()
@@ -350,84 +366,99 @@ fn main() {
         .map(|(_, p)| p.design())
         .fold((0.0, 0.0), |a, d| (a.0 + d.0 / 2.0, a.1 + d.1 / 2.0));
     let profiles = Arc::new(profiles);
-    println!(
-        "{:>6} {:>12} {:>12} {:>10} {:>14} {:>16}",
-        "cores", "utilization", "study bound", "jobs/s", "coord CPU/job", "lease p50/p99"
-    );
-    for &n in &cores {
-        let dir = tempfile::tempdir().unwrap();
-        let server = Server::start(&dir.path().join("fleet.db"), TOKEN, &[]);
-        let client = Client::new(&server.url, Some(TOKEN.into()));
-        let spec = |k: usize| {
-            let mut s = profiles[k % profiles.len()].1.spec.clone();
-            if sweep {
-                s = sweep_of(&s);
-            }
-            s.name = format!("{}-{k}", s.name);
-            s
-        };
-        let mut live: Vec<String> = (0..studies)
-            .map(|k| client.create_study(&spec(k)).unwrap().id)
-            .collect();
-        let mut next = studies;
-        let t0 = Instant::now();
-        let window = (
-            t0 + Duration::from_secs(2),
-            t0 + Duration::from_secs_f64(2.0 + seconds),
+    for granularity in &granularities {
+        println!("job granularity {granularity}:");
+        println!(
+            "{:>6} {:>12} {:>12} {:>10} {:>10} {:>14} {:>16}",
+            "cores",
+            "utilization",
+            "study bound",
+            "jobs/s",
+            "designs/s",
+            "coord CPU/job",
+            "lease p50/p99"
         );
-        let stop = Arc::new(AtomicBool::new(false));
-        let workers = n.div_ceil(per_worker);
-        let handles: Vec<_> = (0..workers)
-            .map(|w| {
-                let slots = per_worker.min(n - w * per_worker);
-                let (url, p, s) = (server.url.clone(), profiles.clone(), stop.clone());
-                std::thread::spawn(move || worker(url, w, slots, p, s, window))
-            })
-            .collect();
-        let mut cpu_at_start = None;
-        while Instant::now() < window.1 {
-            std::thread::sleep(Duration::from_millis(250));
-            if Instant::now() >= window.0 && cpu_at_start.is_none() {
-                cpu_at_start = Some(cpu_seconds(server.child.id()));
-            }
-            for id in live.iter_mut() {
-                if client.study(id).is_ok_and(|s| s.state.is_over()) {
-                    *id = client.create_study(&spec(next)).unwrap().id;
-                    next += 1;
+        for &n in &cores {
+            let dir = tempfile::tempdir().unwrap();
+            let server = Server::start(
+                &dir.path().join("fleet.db"),
+                TOKEN,
+                &["--job-granularity", granularity],
+            );
+            let client = Client::new(&server.url, Some(TOKEN.into()));
+            let spec = |k: usize| {
+                let mut s = profiles[k % profiles.len()].1.spec.clone();
+                if sweep {
+                    s = sweep_of(&s);
+                }
+                s.name = format!("{}-{k}", s.name);
+                s
+            };
+            let mut live: Vec<String> = (0..studies)
+                .map(|k| client.create_study(&spec(k)).unwrap().id)
+                .collect();
+            let mut next = studies;
+            let t0 = Instant::now();
+            let window = (
+                t0 + Duration::from_secs(2),
+                t0 + Duration::from_secs_f64(2.0 + seconds),
+            );
+            let stop = Arc::new(AtomicBool::new(false));
+            let workers = n.div_ceil(per_worker);
+            let handles: Vec<_> = (0..workers)
+                .map(|w| {
+                    let slots = per_worker.min(n - w * per_worker);
+                    let (url, p, s) = (server.url.clone(), profiles.clone(), stop.clone());
+                    std::thread::spawn(move || worker(url, w, slots, p, s, window))
+                })
+                .collect();
+            let mut cpu_at_start = None;
+            while Instant::now() < window.1 {
+                std::thread::sleep(Duration::from_millis(250));
+                if Instant::now() >= window.0 && cpu_at_start.is_none() {
+                    cpu_at_start = Some(cpu_seconds(server.child.id()));
+                }
+                for id in live.iter_mut() {
+                    if client.study(id).is_ok_and(|s| s.state.is_over()) {
+                        *id = client.create_study(&spec(next)).unwrap().id;
+                        next += 1;
+                    }
                 }
             }
+            let cpu_window = cpu_seconds(server.child.id()) - cpu_at_start.unwrap_or(0.0);
+            let elapsed = t0.elapsed().as_secs_f64();
+            stop.store(true, Ordering::Relaxed);
+            let (mut busy, mut jobs, mut designs, mut lease) = (0.0, 0, 0, Vec::new());
+            for h in handles {
+                let t = h.join().unwrap();
+                busy += t.busy_s;
+                jobs += t.jobs;
+                designs += t.designs;
+                lease.extend(t.lease_s);
+            }
+            lease.sort_by(f64::total_cmp);
+            let q = |f: f64| {
+                lease
+                    .get(((lease.len() as f64 - 1.0) * f) as usize)
+                    .copied()
+                    .unwrap_or(0.0)
+                    * 1e3
+            };
+            let util = busy / (n as f64 * seconds);
+            let bound = if sweep {
+                1.0
+            } else {
+                (studies as f64 * w / l / n as f64).min(1.0)
+            };
+            let rate = jobs as f64 / elapsed;
+            println!(
+                "{n:>6} {:>11.1}% {:>11.1}% {rate:>10.0} {:>10.0} {:>11.3} ms {:>16}",
+                util * 100.0,
+                bound * 100.0,
+                designs as f64 / elapsed,
+                cpu_window / (rate * seconds).max(1.0) * 1e3,
+                format!("{:.1}/{:.1} ms", q(0.5), q(0.99))
+            );
         }
-        let cpu_window = cpu_seconds(server.child.id()) - cpu_at_start.unwrap_or(0.0);
-        let elapsed = t0.elapsed().as_secs_f64();
-        stop.store(true, Ordering::Relaxed);
-        let (mut busy, mut jobs, mut lease) = (0.0, 0, Vec::new());
-        for h in handles {
-            let t = h.join().unwrap();
-            busy += t.busy_s;
-            jobs += t.jobs;
-            lease.extend(t.lease_s);
-        }
-        lease.sort_by(f64::total_cmp);
-        let q = |f: f64| {
-            lease
-                .get(((lease.len() as f64 - 1.0) * f) as usize)
-                .copied()
-                .unwrap_or(0.0)
-                * 1e3
-        };
-        let util = busy / (n as f64 * seconds);
-        let bound = if sweep {
-            1.0
-        } else {
-            (studies as f64 * w / l / n as f64).min(1.0)
-        };
-        let rate = jobs as f64 / elapsed;
-        println!(
-            "{n:>6} {:>11.1}% {:>11.1}% {rate:>10.0} {:>11.3} ms {:>16}",
-            util * 100.0,
-            bound * 100.0,
-            cpu_window / (rate * seconds).max(1.0) * 1e3,
-            format!("{:.1}/{:.1} ms", q(0.5), q(0.99))
-        );
     }
 }

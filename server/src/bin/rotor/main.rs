@@ -67,8 +67,8 @@ struct RunArgs {
     #[arg(long, default_value_t = 30_000)]
     lease_ttl_ms: u64,
     /// How each design is cut into jobs: auto (one job per flight condition
-    /// when the queue fills the workers, else 13 per condition), stages or
-    /// conditions. The results are the same bit for bit.
+    /// when the conditions in flight fill the workers' slots, else 13 per
+    /// condition), stages or conditions. The results are the same bit for bit.
     #[arg(long, value_name = "auto|stages|conditions", default_value = "auto")]
     job_granularity: rotor_server::scheduler::granularity::GranularityPolicy,
     /// No progress bar (for scripts and CI).
