@@ -212,9 +212,14 @@ impl Scheduler {
         if policy != granularity::GranularityPolicy::Auto {
             return granularity::choose(policy, spec, 0, None);
         }
-        let pending = super::live::units(fx.new_designs.iter().flat_map(|(_, jobs)| jobs));
-        let in_flight = locked(&self.live).units_in_flight() + pending;
         let slots = locked(&self.fleet).slots(std::time::Instant::now());
+        // Counted only as far as the slots: beyond them the answer is the same.
+        let cap = match slots {
+            Some(n) if n <= granularity::STAGED_SLOTS_MAX => n.max(1) as usize,
+            _ => 0,
+        };
+        let pending = super::live::units(fx.new_designs.iter().flat_map(|(_, jobs)| jobs), cap);
+        let in_flight = pending + locked(&self.live).units_in_flight(cap - pending);
         granularity::choose(policy, spec, in_flight, slots)
     }
 

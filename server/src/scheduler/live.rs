@@ -114,10 +114,15 @@ pub(crate) struct Live {
     pins: HashMap<Arc<str>, Arc<str>>,
 }
 
-/// The distinct (study, design, condition) of `jobs`, `combine` jobs left out.
-pub fn units<'a>(jobs: impl IntoIterator<Item = &'a LiveJob>) -> usize {
+/// The distinct (study, design, condition) of `jobs`, `combine` jobs left out,
+/// counted up to `cap` (the count stops there: a design is added in time
+/// independent of how many are queued).
+pub fn units<'a>(jobs: impl IntoIterator<Item = &'a LiveJob>, cap: usize) -> usize {
     let mut seen = std::collections::HashSet::new();
     for j in jobs {
+        if seen.len() >= cap {
+            break;
+        }
         if j.stage != Stage::Combine {
             seen.insert((j.study.clone(), j.design_idx, j.condition));
         }
@@ -127,10 +132,10 @@ pub fn units<'a>(jobs: impl IntoIterator<Item = &'a LiveJob>) -> usize {
 
 impl Live {
     /// The flight conditions of unfinished designs with work left, over every
-    /// study: a condition counts once however many of its jobs are left, a
-    /// `combine` not at all.
-    pub fn units_in_flight(&self) -> usize {
-        units(self.jobs.values())
+    /// study, counted up to `cap`: a condition counts once however many of its
+    /// jobs are left, a `combine` not at all.
+    pub fn units_in_flight(&self, cap: usize) -> usize {
+        units(self.jobs.values(), cap)
     }
 
     /// Adds a design and its unfinished jobs (`jobs` by node; done nodes absent).
@@ -403,6 +408,32 @@ mod tests {
                 LiveState::Waiting
             },
         }
+    }
+
+    #[test]
+    fn units_count_each_condition_of_a_design_once_and_stop_at_the_cap() {
+        let s: Arc<str> = Arc::from("s");
+        let at = |id, design_idx, condition, stage| LiveJob {
+            design_idx,
+            condition,
+            stage,
+            ..job(id, &s, id, vec![], true)
+        };
+        let jobs = [
+            // Design 0: condition 0 with three jobs left, condition 1 with one.
+            at(1, 0, Some(0), Stage::Trim),
+            at(2, 0, Some(0), Stage::Perturb { index: 0 }),
+            at(3, 0, Some(0), Stage::Assemble),
+            at(4, 0, Some(1), Stage::Condition),
+            at(5, 0, None, Stage::Combine),
+            // Design 1: only its combine left.
+            at(6, 1, None, Stage::Combine),
+            // Design 2: a one-condition design.
+            at(7, 2, None, Stage::Trim),
+        ];
+        assert_eq!(units(&jobs, usize::MAX), 3);
+        assert_eq!(units(&jobs, 2), 2);
+        assert_eq!(units(&jobs, 0), 0);
     }
 
     fn hold(lease: &str, expires_ms: i64) -> LeaseHold {
