@@ -133,9 +133,9 @@ def main():
     prefetches = [None] if a.prefetch is None else [int(p) for p in a.prefetch.split(",")]
     cuts = [None] if a.granularity is None else a.granularity.split(",")
     # Each variant: (prefetch, granularity).
-    prefetches = [(p, g) for p in prefetches for g in cuts]
+    variants = [(p, g) for p in prefetches for g in cuts]
     tmp = tempfile.mkdtemp(prefix="rotor-speedup-")
-    walls = {(p, n): [] for p in prefetches for n in (1, 2)}
+    walls = {(p, n): [] for p in variants for n in (1, 2)}
     try:
         load = open("/proc/loadavg").read().split()[:3]
     except OSError:
@@ -145,7 +145,7 @@ def main():
     print("variant         workers  process_s  study_s  designs  jobs  work_s  path_s  gaps_s  bound_s  "
           "study/bound")
     for r in range(a.rounds):
-        for p in prefetches:
+        for p in variants:
             for n in (1, 2):
                 db = os.path.join(tmp, f"run-{r}-{p[0]}-{p[1]}-{n}.db")
                 wall = run(a.bin, a.study, n, db, *p)
@@ -157,7 +157,7 @@ def main():
                       f"{s['work_s']:6.2f}  {s['path_s']:6.2f}  {s['gaps_s']:6.2f}  {b:7.2f}  "
                       f"{s['study_s'] / b:11.3f}")
                 sys.stdout.flush()
-    for p in prefetches:
+    for p in variants:
         label = "" if p == (None, None) else f"{label_of(p)}: "
         m1 = statistics.median(w for w, _ in walls[(p, 1)])
         m2 = statistics.median(w for w, _ in walls[(p, 2)])

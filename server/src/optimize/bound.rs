@@ -137,6 +137,34 @@ mod tests {
         a
     }
 
+    /// Minimizes the worst of `terms` subject to `inner`'s constraints in the
+    /// bound formulation from `x0`: the design, the worst term there, the bound
+    /// variable τ (unscaled) and the scale.
+    fn solve_min_max(
+        inner: &ApproxNlp,
+        terms: &[Approximation],
+        side: &SideBounds,
+        x0: &DVector<f64>,
+    ) -> (DVector<f64>, f64, f64) {
+        let scale = BoundNlp::scale_for(terms, x0);
+        let nlp = BoundNlp {
+            inner,
+            terms: terms.to_vec(),
+            scale,
+        };
+        let s = minimize(
+            &nlp,
+            &nlp.start(x0),
+            &BoundNlp::side(side),
+            &ConminSettings::default(),
+        )
+        .expect("solves");
+        let x = BoundNlp::design(&s.x);
+        let worst = terms.iter().map(|t| t.value(&x)).fold(f64::MIN, f64::max);
+        let tau = s.x[x.len()] * scale;
+        (x, worst, tau)
+    }
+
     /// min over x ∈ [−1, 1] of max(x, −x) + 2 (a V, kink at 0): the bound
     /// formulation finds x = 0, value 2, where the max has no gradient.
     #[test]
@@ -148,35 +176,15 @@ mod tests {
         };
         let terms = vec![linear(2.0, &[1.0]), linear(2.0, &[-1.0])];
         let x0 = DVector::from_element(1, 0.7);
-        let scale = BoundNlp::scale_for(&terms, &x0);
-        let nlp = BoundNlp {
-            inner: &inner,
-            terms,
-            scale,
-        };
         let side = SideBounds {
             lower: DVector::from_element(1, -1.0),
             upper: DVector::from_element(1, 1.0),
         };
-        let s = minimize(
-            &nlp,
-            &nlp.start(&x0),
-            &BoundNlp::side(&side),
-            &ConminSettings::default(),
-        )
-        .expect("solves");
-        let x = BoundNlp::design(&s.x);
+        let (x, worst, tau) = solve_min_max(&inner, &terms, &side, &x0);
         assert!(x[0].abs() < 1e-4, "x = {}", x[0]);
-        let worst = nlp
-            .terms
-            .iter()
-            .map(|t| t.value(&x))
-            .fold(f64::MIN, f64::max);
         assert!((worst - 2.0).abs() < 1e-4, "worst {worst}");
-        assert!(
-            (s.x[1] * scale - worst).abs() < 1e-4 * scale,
-            "the bound is tight"
-        );
+        let scale = BoundNlp::scale_for(&terms, &x0);
+        assert!((tau - worst).abs() < 1e-4 * scale, "the bound is tight");
     }
 
     /// Two parabolas (x−1)² and (x+1)² + 0.5 in x ∈ [−3, 3] with the constraint
@@ -206,23 +214,7 @@ mod tests {
                 constraints,
                 margins,
             };
-            let nlp = BoundNlp {
-                inner: &inner,
-                terms: parabolas.clone(),
-                scale: BoundNlp::scale_for(&parabolas, &x0),
-            };
-            let s = minimize(
-                &nlp,
-                &nlp.start(&x0),
-                &BoundNlp::side(&side),
-                &ConminSettings::default(),
-            )
-            .expect("solves");
-            let x = BoundNlp::design(&s.x);
-            let worst = parabolas
-                .iter()
-                .map(|t| t.value(&x))
-                .fold(f64::MIN, f64::max);
+            let (x, worst, _) = solve_min_max(&inner, &parabolas, &side, &x0);
             assert!(
                 (x[0] - want_x).abs() < 1e-3,
                 "bound {bound:?}: x = {}",

@@ -72,17 +72,20 @@ struct Seen {
 
 impl Fleet {
     /// Records a lease request.
+    /// (Every lease request comes here: a known worker's entry is updated in
+    /// place, without a copy of its id.)
     pub fn saw(&mut self, req: &LeaseRequest, now: Instant) {
-        let slots = req.slots.or(req.max_jobs).unwrap_or(1).max(1);
-        let conditions = req.kinds.contains(&JobKind::Condition);
-        self.seen.insert(
-            req.worker_id.0.clone(),
-            Seen {
-                at: now,
-                slots,
-                conditions,
-            },
-        );
+        let seen = Seen {
+            at: now,
+            slots: req.slots.or(req.max_jobs).unwrap_or(1).max(1),
+            conditions: req.kinds.contains(&JobKind::Condition),
+        };
+        match self.seen.get_mut(&req.worker_id.0) {
+            Some(s) => *s = seen,
+            None => {
+                self.seen.insert(req.worker_id.0.clone(), seen);
+            }
+        }
     }
 
     /// The slots of the workers seen within [`SEEN_FOR`] of `now`, if every one

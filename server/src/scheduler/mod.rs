@@ -306,14 +306,16 @@ impl Scheduler {
                 continue;
             };
             let all = jobs::of_design(&mut tx, &study, idx).await?;
-            let cut = rotor_api::Granularity::of_stages(
-                all.iter()
-                    .filter_map(|j| serde_json::from_str(&j.stage).ok()),
-            );
+            // Each stored stage parsed once: for the graph's granularity and the jobs.
+            let stages = all
+                .iter()
+                .map(|j| serde_json::from_str::<rotor_api::Stage>(&j.stage))
+                .collect::<Result<Vec<_>, _>>()?;
+            let cut = rotor_api::Granularity::of_stages(stages.iter().copied());
             let graph = rotor_api::job_graph_as(&spec, cut);
             let study: Arc<str> = Arc::from(study.as_str());
             let mut live_jobs = Vec::new();
-            for j in &all {
+            for (j, &stage) in all.iter().zip(&stages) {
                 let ps: Vec<i64> = serde_json::from_str(&j.parents)?;
                 let state = match j.state {
                     JobState::Ready => LiveState::Ready,
@@ -326,7 +328,7 @@ impl Scheduler {
                     design_idx: idx,
                     node: j.node,
                     kind: j.kind,
-                    stage: serde_json::from_str(&j.stage)?,
+                    stage,
                     condition: graph.get(j.node as usize).and_then(|n| n.condition),
                     parents: ps,
                     is_last: j.is_last,
