@@ -41,7 +41,8 @@ pub use assemble::{
 pub use check::check_stage_output;
 pub use context::DesignContext;
 pub use perturb_stage::{
-    PerturbStageOutput, paper_loads, perturb_stage, perturbation_of, rotor_perturbation,
+    PerturbStageOutput, paper_loads, perturb_stage, perturb_stages, perturbation_of,
+    rotor_perturbation,
 };
 pub use shared::{Fresh, SharedInputs};
 pub use stability_stage::{StabilityStageOutput, stability_stage};
@@ -256,10 +257,14 @@ pub fn evaluate_with(
     let trim: TrimStageOutput = from_json("trim stage output", &trim_json)?;
     let stability_json = to_json("stability stage output", &stability_stage(&ctx, &trim)?)?;
     let stability: StabilityStageOutput = from_json("stability stage output", &stability_json)?;
-    let runs = (0..PERTURBATIONS)
-        .map(|index| {
-            let out = to_json("perturb stage output", &perturb_stage(&ctx, &trim, index)?)?;
-            from_json("perturb stage output", &out)
+    let indices: Vec<u32> = (0..PERTURBATIONS).collect();
+    let runs = perturb_stages(&ctx, &trim, &indices)?
+        .iter()
+        .map(|out| {
+            from_json(
+                "perturb stage output",
+                &to_json("perturb stage output", out)?,
+            )
         })
         .collect::<Result<Vec<PerturbStageOutput>, RecipeError>>()?;
     let evaluation = to_json(

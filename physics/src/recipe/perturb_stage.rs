@@ -8,7 +8,8 @@ use super::{DesignContext, RecipeError, TrimStageOutput};
 use crate::flight::{
     ForceMomentSet, Perturbation, PerturbationRun, PerturbationSteps, PerturbedVariable,
 };
-use crate::rotor::{self, AircraftForces, PerturbInput, perturb};
+use crate::rotor::residual::LinearizeMethod;
+use crate::rotor::{self, AircraftForces};
 use crate::setup::analysis::perturbation_steps;
 
 /// Output of one `perturb` job.
@@ -76,39 +77,68 @@ pub fn perturb_stage(
     trim: &TrimStageOutput,
     index: u32,
 ) -> Result<PerturbStageOutput, RecipeError> {
-    let stage = rotor_api::Stage::Perturb { index };
-    let Some(p) = perturbation_of(&perturbation_steps(&ctx.spec), index) else {
-        return Err(RecipeError::BadInput {
-            stage,
-            reason: format!("index {index}; perturbations are 0 to 9"),
-        });
-    };
-    if trim.values != ctx.values {
-        return Err(RecipeError::BadInput {
-            stage,
-            reason: "the trim output is of another design".into(),
-        });
+    let mut one = perturb_stages(ctx, trim, &[index])?;
+    Ok(one.pop().expect("one output per index"))
+}
+
+/// [`perturb_stage`] for each of `indices`, in order, each output bit for bit
+/// that of its own job: the re-solves' first Jacobians are formed together
+/// ([`rotor::perturb_many`]). The error is the first index's that fails.
+pub fn perturb_stages(
+    ctx: &DesignContext,
+    trim: &TrimStageOutput,
+    indices: &[u32],
+) -> Result<Vec<PerturbStageOutput>, RecipeError> {
+    let steps = perturbation_steps(&ctx.spec);
+    let mut perturbations = Vec::with_capacity(indices.len());
+    for &index in indices {
+        let stage = rotor_api::Stage::Perturb { index };
+        let Some(p) = perturbation_of(&steps, index) else {
+            return Err(RecipeError::BadInput {
+                stage,
+                reason: format!("index {index}; perturbations are 0 to 9"),
+            });
+        };
+        if trim.values != ctx.values {
+            return Err(RecipeError::BadInput {
+                stage,
+                reason: "the trim output is of another design".into(),
+            });
+        }
+        perturbations.push(p);
     }
     let s = &ctx.setup;
-    let input = PerturbInput {
-        trim: trim.state.clone(),
-        perturbation: rotor_perturbation(&p),
-    };
-    let out = perturb(&s.model, &s.aircraft, &s.numerics, &input).map_err(|source| {
-        RecipeError::Perturb {
-            index,
-            what: format!("{:?} {:+e}", p.variable, p.step),
-            source,
-        }
-    })?;
-    Ok(PerturbStageOutput {
+    let rotor: Vec<rotor::Perturbation> = perturbations.iter().map(rotor_perturbation).collect();
+    let failed = |index: u32, p: &Perturbation, source| RecipeError::Perturb {
         index,
-        perturbation: p,
-        forces: out.forces,
-        loads: paper_loads(&out.forces, s.model.rotor.solidity),
-        inflow: out.inflow,
-        thrust_coefficient: out.thrust_coefficient,
-        iterations: out.iterations,
-        residual_norm: out.residual_norm,
-    })
+        what: format!("{:?} {:+e}", p.variable, p.step),
+        source,
+    };
+    let outs = rotor::perturb_many(
+        &s.model,
+        &s.aircraft,
+        &s.numerics,
+        &trim.state,
+        &rotor,
+        LinearizeMethod::default(),
+    )
+    .map_err(|source| failed(indices[0], &perturbations[0], source))?;
+    indices
+        .iter()
+        .zip(&perturbations)
+        .zip(outs)
+        .map(|((&index, &p), out)| {
+            let out = out.map_err(|source| failed(index, &p, source))?;
+            Ok(PerturbStageOutput {
+                index,
+                perturbation: p,
+                forces: out.forces,
+                loads: paper_loads(&out.forces, s.model.rotor.solidity),
+                inflow: out.inflow,
+                thrust_coefficient: out.thrust_coefficient,
+                iterations: out.iterations,
+                residual_norm: out.residual_norm,
+            })
+        })
+        .collect()
 }

@@ -21,7 +21,7 @@ use super::model::RotorModel;
 use super::newton;
 use super::params::Numerics;
 use super::residual::{
-    Conditions, LinearizeMethod, LinearizeOptions, N_PARAMS, evaluate_into, linearize_with,
+    Conditions, LinearizeMethod, LinearizeOptions, N_PARAMS, evaluate_into, linearize_many,
     output_len,
 };
 
@@ -185,6 +185,48 @@ pub fn balance_using(
     parameters: [bool; N_PARAMS],
     method: LinearizeMethod,
 ) -> Balance {
+    if jacobian {
+        let conds = std::slice::from_ref(cond);
+        let mut one = balance_many(model, state, conds, numerics, parameters, method);
+        return one.pop().expect("one balance per condition");
+    }
+    let n = model.n_modes();
+    let nc = state.n_coef();
+    let np = numerics.azimuth_points.max(2 * state.harmonics + 1);
+    let mut acc = Accumulated::new(n * nc);
+    let mut out = vec![0.0; output_len(n)];
+    let mut bf = vec![(0.0, 0.0, 0.0); nc];
+    for j in 0..np {
+        let psi = azimuth(j, np);
+        let (q, qd, qdd) = state.at(psi);
+        for (c, b) in bf.iter_mut().enumerate() {
+            *b = basis_function(c, psi);
+        }
+        evaluate_into(model, &q, &qd, &qdd, psi, cond, &mut out);
+        acc.add_outputs(&out, n, &bf, np);
+    }
+    Balance {
+        residual: acc.residual,
+        mean_loads: acc.loads,
+        d_residual_dx: DMatrix::zeros(0, 0),
+        d_residual_dp: DMatrix::zeros(0, 0),
+        d_loads_dx: DMatrix::zeros(0, 0),
+        d_loads_dp: DMatrix::zeros(0, 0),
+    }
+}
+
+/// The balance with its derivatives ([`balance_using`] with `jacobian` true) at
+/// each of `conds` and the same state, each bit for bit what [`balance_using`]
+/// gives at that condition alone; the per-azimuth state and linearization work
+/// that does not depend on the condition is done once ([`linearize_many`]).
+pub fn balance_many(
+    model: &RotorModel,
+    state: &PeriodicState,
+    conds: &[Conditions],
+    numerics: &Numerics,
+    parameters: [bool; N_PARAMS],
+    method: LinearizeMethod,
+) -> Vec<Balance> {
     let options = LinearizeOptions {
         step: numerics.fd_step,
         central: numerics.central_differences,
@@ -194,77 +236,90 @@ pub fn balance_using(
     let nc = state.n_coef();
     let nx = n * nc;
     let np = numerics.azimuth_points.max(2 * state.harmonics + 1);
-    let mut res = DVector::zeros(nx);
-    let mut loads = [0.0; 6];
-    let (mut ex, mut ep, mut lx, mut lp) = if jacobian {
-        (
-            DMatrix::zeros(nx, nx),
-            DMatrix::zeros(nx, N_PARAMS),
-            DMatrix::zeros(6, nx),
-            DMatrix::zeros(6, N_PARAMS),
-        )
-    } else {
-        Default::default()
-    };
-    let mut out = vec![0.0; output_len(n)];
+    let mut acc: Vec<(Accumulated, [DMatrix<f64>; 4])> = conds
+        .iter()
+        .map(|_| {
+            let d = [
+                DMatrix::zeros(nx, nx),
+                DMatrix::zeros(nx, N_PARAMS),
+                DMatrix::zeros(6, nx),
+                DMatrix::zeros(6, N_PARAMS),
+            ];
+            (Accumulated::new(nx), d)
+        })
+        .collect();
     let mut bf = vec![(0.0, 0.0, 0.0); nc];
     // d(output row)/dx at one azimuth, every entry rewritten at each azimuth.
-    let mut dout_dx = if jacobian {
-        DMatrix::zeros(n + 6, nx)
-    } else {
-        DMatrix::zeros(0, 0)
-    };
+    let mut dout_dx = DMatrix::zeros(n + 6, nx);
     for j in 0..np {
         let psi = azimuth(j, np);
         let (q, qd, qdd) = state.at(psi);
         for (c, b) in bf.iter_mut().enumerate() {
             *b = basis_function(c, psi);
         }
-        let lin;
-        let (outputs, jac): (&[f64], _) = if jacobian {
-            lin = linearize_with(model, &q, &qd, &qdd, psi, cond, &options, method);
-            (lin.outputs.as_slice(), Some(&lin.jacobian))
-        } else {
-            evaluate_into(model, &q, &qd, &qdd, psi, cond, &mut out);
-            (&out, None)
-        };
-        for c in 0..nc {
-            let wb = weight(c, np) * bf[c].0;
-            for k in 0..n {
-                res[c * n + k] += wb * outputs[k];
+        let lins = linearize_many(model, &q, &qd, &qdd, psi, conds, &options, method);
+        for (lin, (sums, [ex, ep, lx, lp])) in lins.iter().zip(&mut acc) {
+            let (outputs, jac) = (lin.outputs.as_slice(), &lin.jacobian);
+            sums.add_outputs(outputs, n, &bf, np);
+            // d(output row)/dx_{c',l} = J_q b + J_q̇ b' + J_q̈ b'' (whole blocks
+            // at a time, without per-entry index checks).
+            let (jq, jqd, jqdd) = (jac.columns(0, n), jac.columns(n, n), jac.columns(2 * n, n));
+            for (cp, &(b, db, ddb)) in bf.iter().enumerate() {
+                let mut block = dout_dx.columns_mut(cp * n, n);
+                block.zip_zip_apply(&jq, &jqd, |o, a, d| *o = a * b + d * db);
+                block.zip_apply(&jqdd, |o, a| *o += a * ddb);
+            }
+            let jp = jac.columns(3 * n, N_PARAMS);
+            for (c, &(b, _, _)) in bf.iter().enumerate() {
+                let wb = weight(c, np) * b;
+                ex.rows_mut(c * n, n)
+                    .zip_apply(&dout_dx.rows(0, n), |o, a| *o += wb * a);
+                ep.rows_mut(c * n, n)
+                    .zip_apply(&jp.rows(0, n), |o, a| *o += wb * a);
+            }
+            let w = 1.0 / np as f64;
+            lx.zip_apply(&dout_dx.rows(n, 6), |o, a| *o += w * a);
+            lp.zip_apply(&jp.rows(n, 6), |o, a| *o += w * a);
+        }
+    }
+    acc.into_iter()
+        .map(|(sums, [ex, ep, lx, lp])| Balance {
+            residual: sums.residual,
+            mean_loads: sums.loads,
+            d_residual_dx: ex,
+            d_residual_dp: ep,
+            d_loads_dx: lx,
+            d_loads_dp: lp,
+        })
+        .collect()
+}
+
+/// The projected residual and the mean hub loads, summed over the azimuths.
+struct Accumulated {
+    residual: DVector<f64>,
+    loads: [f64; 6],
+}
+
+impl Accumulated {
+    fn new(nx: usize) -> Self {
+        Self {
+            residual: DVector::zeros(nx),
+            loads: [0.0; 6],
+        }
+    }
+
+    /// Adds one azimuth's outputs (N residuals, hub force, hub moment).
+    fn add_outputs(&mut self, outputs: &[f64], n: usize, bf: &[(f64, f64, f64)], np: usize) {
+        for (c, b) in bf.iter().enumerate() {
+            let wb = weight(c, np) * b.0;
+            let rows = self.residual.rows_mut(c * n, n);
+            for (r, o) in rows.into_iter().zip(&outputs[..n]) {
+                *r += wb * o;
             }
         }
         for i in 0..6 {
-            loads[i] += outputs[n + i] / np as f64;
+            self.loads[i] += outputs[n + i] / np as f64;
         }
-        let Some(jac) = jac else { continue };
-        // d(output row)/dx_{c',l} = J_q b + J_q̇ b' + J_q̈ b'' (whole blocks
-        // at a time, without per-entry index checks).
-        let (jq, jqd, jqdd) = (jac.columns(0, n), jac.columns(n, n), jac.columns(2 * n, n));
-        for (cp, &(b, db, ddb)) in bf.iter().enumerate() {
-            let mut block = dout_dx.columns_mut(cp * n, n);
-            block.zip_zip_apply(&jq, &jqd, |o, a, d| *o = a * b + d * db);
-            block.zip_apply(&jqdd, |o, a| *o += a * ddb);
-        }
-        let jp = jac.columns(3 * n, N_PARAMS);
-        for (c, &(b, _, _)) in bf.iter().enumerate() {
-            let wb = weight(c, np) * b;
-            ex.rows_mut(c * n, n)
-                .zip_apply(&dout_dx.rows(0, n), |o, a| *o += wb * a);
-            ep.rows_mut(c * n, n)
-                .zip_apply(&jp.rows(0, n), |o, a| *o += wb * a);
-        }
-        let w = 1.0 / np as f64;
-        lx.zip_apply(&dout_dx.rows(n, 6), |o, a| *o += w * a);
-        lp.zip_apply(&jp.rows(n, 6), |o, a| *o += w * a);
-    }
-    Balance {
-        residual: res,
-        mean_loads: loads,
-        d_residual_dx: ex,
-        d_residual_dp: ep,
-        d_loads_dx: lx,
-        d_loads_dp: lp,
     }
 }
 

@@ -58,7 +58,7 @@ pub use harmonic::{PeriodicResponse, PeriodicState, balance, periodic_response};
 pub use loads::{PeakToPeak, RootLoads, root_loads};
 pub use model::RotorModel;
 pub use params::{AircraftParams, FuselagePolynomials, Numerics, RotorParams, polynomial};
-pub use perturb::{AircraftForces, PerturbInput, PerturbOutput, perturb};
+pub use perturb::{AircraftForces, PerturbInput, PerturbOutput, perturb, perturb_many};
 pub use report::{ModeHarmonics, TrimReport, format_report, trim_report};
 pub use residual::{
     Conditions, Controls, HubMotion, Linearization, LinearizeOptions, N_PARAMS, evaluate_into,

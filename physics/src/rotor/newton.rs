@@ -25,13 +25,39 @@ pub fn solve(
     x0: DVector<f64>,
     tolerance: f64,
     max_iterations: usize,
+    full: impl FnMut(&DVector<f64>) -> (DVector<f64>, DMatrix<f64>),
+    value: impl FnMut(&DVector<f64>) -> DVector<f64>,
+    names: impl Fn(usize) -> String,
+) -> Result<NewtonResult, RotorError> {
+    solve_from(
+        what,
+        x0,
+        None,
+        tolerance,
+        max_iterations,
+        full,
+        value,
+        names,
+    )
+}
+
+/// [`solve`] given F and its Jacobian at `x0` (`first`, formed beforehand, e.g.
+/// together with other solves' at the same point), the same iterations as
+/// [`solve`] when `first` is `full(x0)`.
+#[allow(clippy::too_many_arguments)]
+pub fn solve_from(
+    what: &str,
+    x0: DVector<f64>,
+    first: Option<(DVector<f64>, DMatrix<f64>)>,
+    tolerance: f64,
+    max_iterations: usize,
     mut full: impl FnMut(&DVector<f64>) -> (DVector<f64>, DMatrix<f64>),
     mut value: impl FnMut(&DVector<f64>) -> DVector<f64>,
     names: impl Fn(usize) -> String,
 ) -> Result<NewtonResult, RotorError> {
     let mut x = x0;
     let mut worst = (0usize, 0.0f64);
-    let (mut r, jac) = full(&x);
+    let (mut r, jac) = first.unwrap_or_else(|| full(&x));
     let mut lu = jac.lu();
     let mut fresh = true;
     let mut norm = max_norm(&r);

@@ -12,7 +12,7 @@ use super::harmonic::PeriodicState;
 use super::model::RotorModel;
 use super::params::{AircraftParams, Numerics};
 use super::residual::LinearizeMethod;
-use super::trim::{INFLOW_ONLY, Perturbation, Problem, TrimState, validate};
+use super::trim::{INFLOW_ONLY, Perturbation, Problem, TrimState, scalars, validate};
 
 /// The unit of work of the stability derivatives: the periodic response and
 /// inflow re-solved about a trimmed state with one perturbation, everything else
@@ -81,25 +81,64 @@ pub fn perturb_using(
     input: &PerturbInput,
     method: LinearizeMethod,
 ) -> Result<PerturbOutput, RotorError> {
-    validate(ac, numerics)?;
-    let problem = Problem {
+    let mut one = perturb_many(
         model,
         ac,
         numerics,
-        perturbation: input.perturbation,
-        template: PeriodicState::zeros(model.n_modes(), numerics.harmonics),
+        &input.trim,
+        std::slice::from_ref(&input.perturbation),
         method,
-    };
+    )?;
+    one.pop().expect("one output per perturbation")
+}
+
+/// [`perturb_using`] for each of `perturbations` about the same trimmed state,
+/// each output bit for bit what [`perturb_using`] gives alone. The re-solves all
+/// start at the trimmed state, so their first Newton Jacobians are formed
+/// together ([`Problem::evaluate_many`]): the modal sums and their moved copies
+/// at each azimuth once for all, the mass columns and elastic tangent once per
+/// distinct blade pitch. The outer error is bad input; each re-solve's own
+/// failure is its entry's.
+pub fn perturb_many(
+    model: &RotorModel,
+    ac: &AircraftParams,
+    numerics: &Numerics,
+    trim: &TrimState,
+    perturbations: &[Perturbation],
+    method: LinearizeMethod,
+) -> Result<Vec<Result<PerturbOutput, RotorError>>, RotorError> {
+    validate(ac, numerics)?;
+    let problems: Vec<Problem> = perturbations
+        .iter()
+        .map(|&perturbation| Problem {
+            model,
+            ac,
+            numerics,
+            perturbation,
+            template: PeriodicState::zeros(model.n_modes(), numerics.harmonics),
+            method,
+        })
+        .collect();
     let start = TrimState {
-        response: input.trim.response.resized(numerics.harmonics),
-        ..input.trim.clone()
+        response: trim.response.resized(numerics.harmonics),
+        ..trim.clone()
     };
-    let s = problem.solve("perturbation re-solve", &start, INFLOW_ONLY)?;
-    Ok(PerturbOutput {
-        forces: AircraftForces::from_body(&s.balance.total),
-        inflow: s.state.inflow,
-        thrust_coefficient: s.balance.thrust_coefficient,
-        iterations: s.iterations,
-        residual_norm: s.residual_norm,
-    })
+    let y0 = Problem::unknowns(&start, &INFLOW_ONLY);
+    let base = scalars(&start);
+    let firsts = Problem::evaluate_many(&problems, &y0, &base, &INFLOW_ONLY);
+    Ok(problems
+        .iter()
+        .zip(firsts)
+        .map(|(problem, first)| {
+            let s =
+                problem.solve_from("perturbation re-solve", &start, INFLOW_ONLY, Some(first))?;
+            Ok(PerturbOutput {
+                forces: AircraftForces::from_body(&s.balance.total),
+                inflow: s.state.inflow,
+                thrust_coefficient: s.balance.thrust_coefficient,
+                iterations: s.iterations,
+                residual_norm: s.residual_norm,
+            })
+        })
+        .collect())
 }

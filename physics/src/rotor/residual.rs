@@ -317,5 +317,5 @@ mod tests;
 
 pub use linearize::{
     Linearization, LinearizeMethod, LinearizeOptions, elastic_pitch_derivative, linearize,
-    linearize_with,
+    linearize_many, linearize_with,
 };

@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use super::airframe::{self, BodyMotion, Loads};
 use super::error::RotorError;
-use super::harmonic::{PeriodicState, balance, balance_using};
+use super::harmonic::{Balance, PeriodicState, balance, balance_many, balance_using};
 use super::jet::cross;
 use super::model::RotorModel;
 use super::newton;
@@ -133,6 +133,21 @@ pub(super) struct Problem<'a> {
     pub(super) method: LinearizeMethod,
 }
 
+/// A point of a [`Problem`]'s unknowns, unpacked ([`Problem::point`]).
+struct Point {
+    state: PeriodicState,
+    scalars: [f64; 5],
+    cond: Conditions,
+    /// d(conditions)/d(scalars) (N_PARAMS × 5), zero without a Jacobian.
+    dp: DMatrix<f64>,
+    /// The condition parameters whose derivative columns the Jacobian needs.
+    needed: [bool; N_PARAMS],
+}
+
+/// A Newton start's residual, Jacobian and mean hub loads, formed beforehand
+/// ([`Problem::evaluate_many`]).
+pub(super) type First = (DVector<f64>, DMatrix<f64>, [f64; 6]);
+
 impl Problem<'_> {
     fn conditions(&self, s: &[f64; 5]) -> Conditions {
         let body = self.perturbation.body(self.ac.advance_ratio, s[3]);
@@ -240,6 +255,82 @@ impl Problem<'_> {
         free: &Free,
         jac: bool,
     ) -> (DVector<f64>, DMatrix<f64>, [f64; 6]) {
+        let at = self.point(y, base, free, jac);
+        let b = balance_using(
+            self.model,
+            &at.state,
+            &at.cond,
+            self.numerics,
+            jac,
+            at.needed,
+            self.method,
+        );
+        self.equations(&at, &b, free, jac)
+    }
+
+    /// [`evaluate`](Self::evaluate) with the Jacobian for each of `problems` at the
+    /// same point, bit for bit each problem's own, the balances formed together
+    /// ([`balance_many`]). Problems that differentiate different condition
+    /// parameters are balanced apart.
+    pub(super) fn evaluate_many(
+        problems: &[Problem],
+        y: &DVector<f64>,
+        base: &[f64; 5],
+        free: &Free,
+    ) -> Vec<(DVector<f64>, DMatrix<f64>, [f64; 6])> {
+        let points: Vec<Point> = problems
+            .iter()
+            .map(|p| p.point(y, base, free, true))
+            .collect();
+        let Some(first) = problems.first() else {
+            return Vec::new();
+        };
+        let shared = points
+            .iter()
+            .all(|p| p.needed == points[0].needed && p.state == points[0].state)
+            && problems.iter().all(|p| {
+                p.method == first.method
+                    && std::ptr::eq(p.numerics, first.numerics)
+                    && std::ptr::eq(p.model, first.model)
+            });
+        let balances = if shared {
+            let conds: Vec<Conditions> = points.iter().map(|p| p.cond).collect();
+            balance_many(
+                first.model,
+                &points[0].state,
+                &conds,
+                first.numerics,
+                points[0].needed,
+                first.method,
+            )
+        } else {
+            problems
+                .iter()
+                .zip(&points)
+                .map(|(pr, at)| {
+                    balance_using(
+                        pr.model,
+                        &at.state,
+                        &at.cond,
+                        pr.numerics,
+                        true,
+                        at.needed,
+                        pr.method,
+                    )
+                })
+                .collect()
+        };
+        problems
+            .iter()
+            .zip(&points)
+            .zip(&balances)
+            .map(|((pr, at), b)| pr.equations(at, b, free, true))
+            .collect()
+    }
+
+    /// The response, scalars and conditions at the unknowns `y`, and (with `jac`)
+    /// d(conditions)/d(scalars).
+    fn point(&self, y: &DVector<f64>, base: &[f64; 5], free: &Free, jac: bool) -> Point {
         let (st, s) = self.split(y, base, free);
         let cond = self.conditions(&s);
         // d(conditions)/d(scalars) by differences of the cheap kinematics.
@@ -260,15 +351,25 @@ impl Problem<'_> {
             }
         }
         let needed: [bool; N_PARAMS] = std::array::from_fn(|k| dp.row(k).iter().any(|d| *d != 0.0));
-        let b = balance_using(
-            self.model,
-            &st,
-            &cond,
-            self.numerics,
-            jac,
+        Point {
+            state: st,
+            scalars: s,
+            cond,
+            dp,
             needed,
-            self.method,
-        );
+        }
+    }
+
+    /// The residual (and Jacobian) of the response and aircraft equations from the
+    /// balance at `at`, and the mean hub loads.
+    fn equations(
+        &self,
+        at: &Point,
+        b: &Balance,
+        free: &Free,
+        jac: bool,
+    ) -> (DVector<f64>, DMatrix<f64>, [f64; 6]) {
+        let (st, s, dp) = (&at.state, at.scalars, &at.dp);
         let (_, eq) = self.aircraft(&b.mean_loads, &s);
         let nx = st.coefficients.len();
         let rows: Vec<usize> = (0..5).filter(|&i| free_rows(free)[i]).collect();
@@ -296,8 +397,8 @@ impl Problem<'_> {
             }
         }
         let smap = self.loads_map();
-        let de_ds = &b.d_residual_dp * &dp;
-        let dl_ds = &b.d_loads_dp * &dp;
+        let de_ds = &b.d_residual_dp * dp;
+        let dl_ds = &b.d_loads_dp * dp;
         let deq_dx = &smap * &b.d_loads_dx;
         let deq_ds = &smap * dl_ds + deq;
         let mut j = DMatrix::zeros(n, n);
@@ -322,9 +423,29 @@ impl Problem<'_> {
         start: &TrimState,
         free: Free,
     ) -> Result<Solved, RotorError> {
+        self.solve_from(what, start, free, None)
+    }
+
+    /// The unknowns at `start`: response coefficients, then the free scalars.
+    pub(super) fn unknowns(start: &TrimState, free: &Free) -> DVector<f64> {
         let base = scalars(start);
         let mut y0: Vec<f64> = start.response.coefficients.clone();
         y0.extend((0..5).filter(|&i| free[i]).map(|i| base[i]));
+        DVector::from_vec(y0)
+    }
+
+    /// [`solve`](Self::solve) given the evaluation with the Jacobian at the start
+    /// (`first`, from [`evaluate_many`](Self::evaluate_many) at
+    /// [`unknowns`](Self::unknowns)`(start)`), which is then not formed again.
+    pub(super) fn solve_from(
+        &self,
+        what: &str,
+        start: &TrimState,
+        free: Free,
+        first: Option<First>,
+    ) -> Result<Solved, RotorError> {
+        let base = scalars(start);
+        let y0 = Self::unknowns(start, &free);
         let nx = self.template.coefficients.len();
         let names = [
             "theta_0",
@@ -337,9 +458,14 @@ impl Problem<'_> {
         // The mean hub loads at the last point evaluated, which is where Newton
         // stops: the report needs them, not another balance.
         let last = RefCell::new((DVector::zeros(0), [0.0; 6]));
-        let r = newton::solve(
+        let first = first.map(|(r, j, l)| {
+            *last.borrow_mut() = (y0.clone(), l);
+            (r, j)
+        });
+        let r = newton::solve_from(
             what,
-            DVector::from_vec(y0),
+            y0,
+            first,
             self.numerics.tolerance,
             self.numerics.max_iterations,
             |y| {
@@ -393,7 +519,7 @@ fn free_rows(free: &Free) -> Free {
     if free == &TRIM { TRIM } else { INFLOW_ONLY }
 }
 
-fn scalars(s: &TrimState) -> [f64; 5] {
+pub(super) fn scalars(s: &TrimState) -> [f64; 5] {
     [
         s.controls.theta_0,
         s.controls.theta_1c,

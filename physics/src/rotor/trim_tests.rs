@@ -178,6 +178,76 @@ fn perturbation_resolve_reproduces_trim_and_gives_physical_signs() {
     assert!(m_q < 0.0 && z_w < 0.0 && m_u > 0.0);
 }
 
+/// The re-solves formed together (their first Jacobians shared) give, bit for
+/// bit, each re-solve's own output, with the analytic and the differenced
+/// linearization; none of them is trivially converged (each iterates).
+#[test]
+fn perturbations_solved_together_give_each_its_own_bits() {
+    use super::harmonic::PeriodicState;
+    use super::perturb::{AircraftForces, perturb_many};
+    use super::residual::LinearizeMethod;
+    use super::trim::{INFLOW_ONLY, Perturbation, Problem, TrimState};
+    let model = baseline_model();
+    let ac = AircraftParams::baseline();
+    let n = Numerics::default();
+    let t = trim(&model, &ac, &n, None).unwrap();
+    let d = 2e-3;
+    let ps = [
+        Perturbation {
+            u: d,
+            ..Default::default()
+        },
+        Perturbation {
+            u: -d,
+            ..Default::default()
+        },
+        Perturbation {
+            q: d,
+            ..Default::default()
+        },
+        Perturbation {
+            theta_0: d,
+            ..Default::default()
+        },
+        Perturbation {
+            theta_1s: -d,
+            ..Default::default()
+        },
+        Perturbation {
+            w: d,
+            ..Default::default()
+        },
+    ];
+    for method in [LinearizeMethod::Hybrid, LinearizeMethod::Differenced] {
+        let together = perturb_many(&model, &ac, &n, &t.state, &ps, method).unwrap();
+        for (p, out) in ps.iter().zip(together) {
+            let out = out.unwrap();
+            // The re-solve alone, its Newton iteration forming its own first
+            // Jacobian.
+            let problem = Problem {
+                model: &model,
+                ac: &ac,
+                numerics: &n,
+                perturbation: *p,
+                template: PeriodicState::zeros(model.n_modes(), n.harmonics),
+                method,
+            };
+            let start = TrimState {
+                response: t.state.response.resized(n.harmonics),
+                ..t.state.clone()
+            };
+            let alone = problem.solve("alone", &start, INFLOW_ONLY).unwrap();
+            assert!(alone.iterations >= 1, "{p:?}");
+            let forces = AircraftForces::from_body(&alone.balance.total);
+            let bits = |f: &AircraftForces| [f.x, f.y, f.z, f.l, f.m, f.n].map(f64::to_bits);
+            assert_eq!(bits(&out.forces), bits(&forces), "{p:?} {method:?}");
+            assert_eq!(out.inflow.to_bits(), alone.state.inflow.to_bits());
+            assert_eq!(out.iterations, alone.iterations);
+            assert_eq!(out.residual_norm.to_bits(), alone.residual_norm.to_bits());
+        }
+    }
+}
+
 /// A trim that cannot converge in the allowed iterations says so, with the
 /// iterations, the residual and the unknown that moved most.
 #[test]

@@ -122,21 +122,87 @@ pub fn linearize_with(
     options: &LinearizeOptions,
     method: LinearizeMethod,
 ) -> Linearization {
+    let mut one = linearize_many(
+        model,
+        q,
+        qd,
+        qdd,
+        psi,
+        std::slice::from_ref(cond),
+        options,
+        method,
+    );
+    one.pop().expect("one linearization per condition")
+}
+
+/// [`linearize_with`] at each of `conds` about the same (q, q̇, q̈) and ψ, each
+/// bit for bit what [`linearize_with`] gives at that condition alone: with
+/// [`LinearizeMethod::Hybrid`] the modal sums and each of their 4N moved copies
+/// are formed once for all the conditions (they depend on the state only), and
+/// the mass columns, elastic tangent and pitch derivative once per distinct θ(ψ).
+/// What the perturbation re-solves' first Jacobians share (`perturb_many`).
+#[allow(clippy::too_many_arguments)]
+pub fn linearize_many(
+    model: &RotorModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    psi: f64,
+    conds: &[Conditions],
+    options: &LinearizeOptions,
+    method: LinearizeMethod,
+) -> Vec<Linearization> {
     let n = model.n_modes();
-    let (mut f0, mut jac) = match method {
-        LinearizeMethod::Differenced => differenced(model, q, qd, qdd, psi, cond, options),
-        LinearizeMethod::Hybrid => differenced_loads(model, q, qd, qdd, psi, cond, options),
+    let parts = match method {
+        LinearizeMethod::Differenced => conds
+            .iter()
+            .map(|c| differenced(model, q, qd, qdd, psi, c, options))
+            .collect(),
+        LinearizeMethod::Hybrid => differenced_loads(model, q, qd, qdd, psi, conds, options),
     };
-    if method == LinearizeMethod::Hybrid {
+    if method == LinearizeMethod::Differenced {
+        return parts
+            .into_iter()
+            .map(|(f0, jac)| Linearization {
+                outputs: DVector::from_vec(f0),
+                jacobian: jac,
+                n_modes: n,
+            })
+            .collect();
+    }
+    // θ = θ₀ + θ_1c cos ψ + θ_1s sin ψ.
+    let dtheta = [1.0, psi.cos(), psi.sin()];
+    let pitch_columns = options.parameters[..3].iter().any(|&b| b);
+    // Per distinct θ: the index of the first condition with it, its elastic
+    // tangent and pitch derivative.
+    let mut by_theta: Vec<(f64, usize, DMatrix<f64>, Vec<f64>)> = Vec::new();
+    let mut out = Vec::with_capacity(conds.len());
+    for (i, (cond, (mut f0, mut jac))) in conds.iter().zip(parts).enumerate() {
         let theta = cond.controls.pitch(psi);
-        mass::write_mass_columns(model, q, psi, theta, &mut jac, 2 * n);
+        let known = by_theta
+            .iter()
+            .position(|(t, ..)| t.to_bits() == theta.to_bits());
+        match known {
+            Some(t) => {
+                let first: &Linearization = &out[by_theta[t].1];
+                jac.columns_mut(2 * n, n)
+                    .copy_from(&first.jacobian.columns(2 * n, n));
+            }
+            None => {
+                mass::write_mass_columns(model, q, psi, theta, &mut jac, 2 * n);
+                let kt = if pitch_columns {
+                    elastic_pitch_derivative(model, q, theta)
+                } else {
+                    Vec::new()
+                };
+                by_theta.push((theta, i, elastic_tangent(model, q, theta), kt));
+            }
+        }
+        let (_, _, tangent, kt) = &by_theta[known.unwrap_or(by_theta.len() - 1)];
         add_elastic_forces(model, q, theta, &mut f0[..n]);
         let mut kq = jac.view_mut((0, 0), (n, n));
-        kq += elastic_tangent(model, q, theta);
-        // θ = θ₀ + θ_1c cos ψ + θ_1s sin ψ.
-        let dtheta = [1.0, psi.cos(), psi.sin()];
-        if options.parameters[..3].iter().any(|&b| b) {
-            let kt = elastic_pitch_derivative(model, q, theta);
+        kq += tangent;
+        if pitch_columns {
             for (j, d) in dtheta.iter().enumerate() {
                 if options.parameters[j] {
                     for k in 0..n {
@@ -145,12 +211,13 @@ pub fn linearize_with(
                 }
             }
         }
+        out.push(Linearization {
+            outputs: DVector::from_vec(f0),
+            jacobian: jac,
+            n_modes: n,
+        });
     }
-    Linearization {
-        outputs: DVector::from_vec(f0),
-        jacobian: jac,
-        n_modes: n,
-    }
+    out
 }
 
 /// The outputs of [`evaluate_into`] and all their derivatives by differences
@@ -204,30 +271,44 @@ fn differenced(
 }
 
 /// The outputs of [`evaluate_loads_into`](super::evaluate_loads_into) and their
-/// q, q̇ and parameter columns by differences (see [`LinearizeOptions`]), the
-/// modal sums moved by each step rather than summed again ([`ModalSums`]); the
-/// q̈ columns are left zero.
+/// q, q̇ and parameter columns by differences (see [`LinearizeOptions`]) at each
+/// of `conds`, the modal sums moved by each step rather than summed again
+/// ([`ModalSums`]) and each moved copy used for every condition; the q̈ columns
+/// are left zero.
 fn differenced_loads(
     model: &RotorModel,
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
     psi: f64,
-    cond: &Conditions,
+    conds: &[Conditions],
     options: &LinearizeOptions,
-) -> (Vec<f64>, DMatrix<f64>) {
+) -> Vec<(Vec<f64>, DMatrix<f64>)> {
     let n = model.n_modes();
     let m = output_len(n);
     let base = ModalSums::new(model, q, qd, qdd);
     let mut moved = base.clone();
-    let mut f0 = vec![0.0; m];
-    loads_from_sums(model, &base, psi, cond, &mut f0);
-    let mut jac = DMatrix::zeros(m, 3 * n + N_PARAMS);
-    let (mut fp, mut fm) = (vec![0.0; m], vec![0.0; m]);
+    let mut parts: Vec<(Vec<f64>, DMatrix<f64>)> = conds
+        .iter()
+        .map(|cond| {
+            let mut f0 = vec![0.0; m];
+            loads_from_sums(model, &base, psi, cond, &mut f0);
+            (f0, DMatrix::zeros(m, 3 * n + N_PARAMS))
+        })
+        .collect();
+    let (mut fp, mut fm) = (
+        vec![vec![0.0; m]; conds.len()],
+        vec![vec![0.0; m]; conds.len()],
+    );
     let (step, central) = (options.step, options.central);
     let mut x: Vec<f64> = [q, qd].concat();
     // Column j from the outputs at +h_p (fp) and, if central, at −h_m (fm).
-    let column = |jac: &mut DMatrix<f64>, j: usize, hp: f64, hm: f64, fp: &[f64], fm: &[f64]| {
+    let column = |(f0, jac): &mut (Vec<f64>, DMatrix<f64>),
+                  j: usize,
+                  hp: f64,
+                  hm: f64,
+                  fp: &[f64],
+                  fm: &[f64]| {
         for i in 0..m {
             jac[(i, j)] = if central {
                 (fp[i] - fm[i]) / (hp + hm)
@@ -244,33 +325,41 @@ fn differenced_loads(
         x[j] = xj + h;
         let hp = x[j] - xj;
         base.moved_into(&mut moved, model, l, hp, rate, &x[..n], &x[n..], qdd);
-        loads_from_sums(model, &moved, psi, cond, &mut fp);
+        for (cond, out) in conds.iter().zip(&mut fp) {
+            loads_from_sums(model, &moved, psi, cond, out);
+        }
         let mut hm = 0.0;
         if central {
             x[j] = xj - h;
             hm = xj - x[j];
             base.moved_into(&mut moved, model, l, -hm, rate, &x[..n], &x[n..], qdd);
-            loads_from_sums(model, &moved, psi, cond, &mut fm);
+            for (cond, out) in conds.iter().zip(&mut fm) {
+                loads_from_sums(model, &moved, psi, cond, out);
+            }
         }
         x[j] = xj;
-        column(&mut jac, j, hp, hm, &fp, &fm);
-    }
-    let p = cond.to_array();
-    for j in (0..N_PARAMS).filter(|&j| options.parameters[j]) {
-        let h = step * p[j].abs().max(1.0);
-        let mut pp = p;
-        pp[j] = p[j] + h;
-        let hp = pp[j] - p[j];
-        loads_from_sums(model, &base, psi, &Conditions::from_array(&pp), &mut fp);
-        let mut hm = 0.0;
-        if central {
-            pp[j] = p[j] - h;
-            hm = p[j] - pp[j];
-            loads_from_sums(model, &base, psi, &Conditions::from_array(&pp), &mut fm);
+        for ((part, fp), fm) in parts.iter_mut().zip(&fp).zip(&fm) {
+            column(part, j, hp, hm, fp, fm);
         }
-        column(&mut jac, 3 * n + j, hp, hm, &fp, &fm);
     }
-    (f0, jac)
+    for ((cond, part), (fp, fm)) in conds.iter().zip(&mut parts).zip(fp.iter_mut().zip(&mut fm)) {
+        let p = cond.to_array();
+        for j in (0..N_PARAMS).filter(|&j| options.parameters[j]) {
+            let h = step * p[j].abs().max(1.0);
+            let mut pp = p;
+            pp[j] = p[j] + h;
+            let hp = pp[j] - p[j];
+            loads_from_sums(model, &base, psi, &Conditions::from_array(&pp), fp);
+            let mut hm = 0.0;
+            if central {
+                pp[j] = p[j] - h;
+                hm = p[j] - pp[j];
+                loads_from_sums(model, &base, psi, &Conditions::from_array(&pp), fm);
+            }
+            column(part, 3 * n + j, hp, hm, fp, fm);
+        }
+    }
+    parts
 }
 
 /// ∂Q_el/∂θ (m0Ω²R³ per rad and unit modal coordinate, length N) at (q; θ): the

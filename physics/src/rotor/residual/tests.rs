@@ -254,3 +254,65 @@ fn trim_and_resolve_agree_with_differenced_jacobian() {
         assert!(response_difference(&r, &d) > 1e-6);
     }
 }
+
+/// Linearizing at several conditions at once gives, bit for bit, each
+/// condition's own linearization, for conditions that share θ(ψ) (so share the
+/// mass columns and elastic tangent), that differ in it, and in every other
+/// parameter, with and without central differences and parameter columns.
+#[test]
+fn linearizing_conditions_together_gives_each_its_own_bits() {
+    let model = offset_fe_model();
+    let n = model.n_modes();
+    let amp = |k: usize, phase: f64| 0.02 / mode_scale(model, k) * (0.9 * k as f64 + phase).sin();
+    let q: Vec<f64> = (0..n).map(|k| amp(k, 0.3)).collect();
+    let qd: Vec<f64> = (0..n).map(|k| amp(k, 1.1)).collect();
+    let qdd: Vec<f64> = (0..n).map(|k| amp(k, 2.5)).collect();
+    let base = Conditions {
+        controls: Controls {
+            theta_0: 9f64.to_radians(),
+            theta_1c: 1f64.to_radians(),
+            theta_1s: -5f64.to_radians(),
+        },
+        hub: HubMotion {
+            velocity: [-0.25, 0.0, 0.01],
+            angular_velocity: [0.0, 0.0, 0.0],
+            acceleration: [0.0, 0.0, 0.0],
+        },
+        inflow: 0.035,
+    };
+    let mut faster = base;
+    faster.hub.velocity[0] -= 0.01;
+    let mut pitched = base;
+    pitched.controls.theta_0 += 0.002;
+    let mut rolled = base;
+    rolled.hub.angular_velocity[1] = 0.01;
+    rolled.hub.acceleration[2] = 1e-4;
+    let mut pitched_again = pitched;
+    pitched_again.inflow += 0.001;
+    let conds = [base, faster, pitched, rolled, pitched_again, base];
+    let psi = 2.1;
+    for (central, parameters) in [(true, [true; N_PARAMS]), (false, [false; N_PARAMS])] {
+        let options = LinearizeOptions {
+            step: 1e-6,
+            central,
+            parameters,
+        };
+        for method in [LinearizeMethod::Hybrid, LinearizeMethod::Differenced] {
+            let together = linearize_many(model, &q, &qd, &qdd, psi, &conds, &options, method);
+            assert_eq!(together.len(), conds.len());
+            for (i, (lin, cond)) in together.iter().zip(&conds).enumerate() {
+                let alone = linearize_with(model, &q, &qd, &qdd, psi, cond, &options, method);
+                let bits = |l: &Linearization| {
+                    let o = l.outputs.iter().map(|x| x.to_bits());
+                    o.chain(l.jacobian.iter().map(|x| x.to_bits()))
+                        .collect::<Vec<u64>>()
+                };
+                assert_eq!(
+                    bits(lin),
+                    bits(&alone),
+                    "condition {i}, {method:?}, central {central}"
+                );
+            }
+        }
+    }
+}
