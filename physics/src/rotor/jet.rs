@@ -7,72 +7,95 @@
 
 use std::ops::{Add, Mul, Neg, Sub};
 
-/// f(ψ) near ψ₀: value `v`, df/dψ `d`, d²f/dψ² `dd`.
+use super::lanes::Lane;
+
+/// f(ψ) near ψ₀: value `v`, df/dψ `d`, d²f/dψ² `dd`, over a [`Lane`] type
+/// (`f64`, or two evaluations side by side).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Jet {
-    pub v: f64,
-    pub d: f64,
-    pub dd: f64,
+pub struct JetOf<S> {
+    pub v: S,
+    pub d: S,
+    pub dd: S,
 }
 
-impl Jet {
-    pub const fn new(v: f64, d: f64, dd: f64) -> Self {
+/// A jet of `f64`.
+pub type Jet = JetOf<f64>;
+
+impl<S: Lane> JetOf<S> {
+    #[inline(always)]
+    pub fn new(v: S, d: S, dd: S) -> Self {
         Self { v, d, dd }
     }
 
-    pub const fn constant(v: f64) -> Self {
-        Self { v, d: 0.0, dd: 0.0 }
+    #[inline(always)]
+    pub fn constant(v: S) -> Self {
+        let z = S::splat(0.0);
+        Self { v, d: z, dd: z }
     }
 
     /// (sin f, cos f) by the chain rule.
-    pub fn sin_cos(self) -> (Jet, Jet) {
+    #[inline(always)]
+    pub fn sin_cos(self) -> (Self, Self) {
         let (s, c) = self.v.sin_cos();
         self.sin_cos_from(s, c)
     }
 
     /// [`sin_cos`](Self::sin_cos) given s = sin f and c = cos f of the value
     /// (known from elsewhere, e.g. by the angle-addition formulas).
-    pub fn sin_cos_from(self, s: f64, c: f64) -> (Jet, Jet) {
+    #[inline(always)]
+    pub fn sin_cos_from(self, s: S, c: S) -> (Self, Self) {
         let d2 = self.d * self.d;
         (
-            Jet::new(s, c * self.d, c * self.dd - s * d2),
-            Jet::new(c, -s * self.d, -s * self.dd - c * d2),
+            Self::new(s, c * self.d, c * self.dd - s * d2),
+            Self::new(c, -s * self.d, -s * self.dd - c * d2),
         )
     }
 
-    pub fn scale(self, k: f64) -> Jet {
-        Jet::new(k * self.v, k * self.d, k * self.dd)
+    /// k·f for a scalar k.
+    #[inline(always)]
+    pub fn scale(self, k: f64) -> Self {
+        Self::new(self.v * k, self.d * k, self.dd * k)
+    }
+
+    /// k·f for k of the lane type.
+    #[inline(always)]
+    pub fn scale_by(self, k: S) -> Self {
+        Self::new(k * self.v, k * self.d, k * self.dd)
     }
 }
 
-impl Add for Jet {
-    type Output = Jet;
-    fn add(self, o: Jet) -> Jet {
-        Jet::new(self.v + o.v, self.d + o.d, self.dd + o.dd)
+impl<S: Lane> Add for JetOf<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Self::new(self.v + o.v, self.d + o.d, self.dd + o.dd)
     }
 }
 
-impl Sub for Jet {
-    type Output = Jet;
-    fn sub(self, o: Jet) -> Jet {
-        Jet::new(self.v - o.v, self.d - o.d, self.dd - o.dd)
+impl<S: Lane> Sub for JetOf<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Self::new(self.v - o.v, self.d - o.d, self.dd - o.dd)
     }
 }
 
-impl Neg for Jet {
-    type Output = Jet;
-    fn neg(self) -> Jet {
-        Jet::new(-self.v, -self.d, -self.dd)
+impl<S: Lane> Neg for JetOf<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Self::new(-self.v, -self.d, -self.dd)
     }
 }
 
-impl Mul for Jet {
-    type Output = Jet;
-    fn mul(self, o: Jet) -> Jet {
-        Jet::new(
+impl<S: Lane> Mul for JetOf<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        Self::new(
             self.v * o.v,
             self.d * o.v + self.v * o.d,
-            self.dd * o.v + 2.0 * self.d * o.d + self.v * o.dd,
+            self.dd * o.v + self.d * 2.0 * o.d + self.v * o.dd,
         )
     }
 }
@@ -81,44 +104,44 @@ impl Mul for Jet {
 pub type JVec3 = [Jet; 3];
 
 /// Values of a jet vector.
-#[inline]
-pub fn value(x: &JVec3) -> [f64; 3] {
+#[inline(always)]
+pub fn value<S: Lane>(x: &[JetOf<S>; 3]) -> [S; 3] {
     [x[0].v, x[1].v, x[2].v]
 }
 
 /// First derivatives of a jet vector.
-#[inline]
-pub fn first(x: &JVec3) -> [f64; 3] {
+#[inline(always)]
+pub fn first<S: Lane>(x: &[JetOf<S>; 3]) -> [S; 3] {
     [x[0].d, x[1].d, x[2].d]
 }
 
 /// Second derivatives of a jet vector.
-#[inline]
-pub fn second(x: &JVec3) -> [f64; 3] {
+#[inline(always)]
+pub fn second<S: Lane>(x: &[JetOf<S>; 3]) -> [S; 3] {
     [x[0].dd, x[1].dd, x[2].dd]
 }
 
 /// Rotation about z by the angle whose (sin, cos) are the jets `s`, `c`.
-#[inline]
-pub fn rot_z(c: Jet, s: Jet, x: &JVec3) -> JVec3 {
+#[inline(always)]
+pub fn rot_z<S: Lane>(c: JetOf<S>, s: JetOf<S>, x: &[JetOf<S>; 3]) -> [JetOf<S>; 3] {
     [c * x[0] - s * x[1], s * x[0] + c * x[1], x[2]]
 }
 
 /// A vector carried by a frame that rotates at the constant angular velocity ω
 /// (expressed in the frame, coinciding with the inertial axes at ψ₀): the
 /// inertial-frame jet of R(τ)·x(τ) with R = exp([ω×]τ), exact to second order.
-#[inline]
-pub fn carried(omega: &[f64; 3], x: &JVec3) -> JVec3 {
+#[inline(always)]
+pub fn carried<S: Lane>(omega: &[S; 3], x: &[JetOf<S>; 3]) -> [JetOf<S>; 3] {
     let x0 = value(x);
     let x1 = first(x);
     let wx0 = cross(omega, &x0);
     let wx1 = cross(omega, &x1);
     let wwx0 = cross(omega, &wx0);
-    std::array::from_fn(|i| Jet::new(x[i].v, x[i].d + wx0[i], x[i].dd + 2.0 * wx1[i] + wwx0[i]))
+    std::array::from_fn(|i| JetOf::new(x[i].v, x[i].d + wx0[i], x[i].dd + wx1[i] * 2.0 + wwx0[i]))
 }
 
-#[inline]
-pub fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+#[inline(always)]
+pub fn cross<S: Lane>(a: &[S; 3], b: &[S; 3]) -> [S; 3] {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -126,8 +149,8 @@ pub fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
     ]
 }
 
-#[inline]
-pub fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+#[inline(always)]
+pub fn dot<S: Lane>(a: &[S; 3], b: &[S; 3]) -> S {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 

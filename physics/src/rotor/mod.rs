@@ -24,6 +24,7 @@ pub mod elastic;
 pub mod error;
 pub mod harmonic;
 pub mod jet;
+pub mod lanes;
 pub mod loads;
 pub mod model;
 pub mod newton;

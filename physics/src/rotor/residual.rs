@@ -33,8 +33,8 @@ use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
 use super::elastic::add_elastic_forces;
-use super::jet::{JVec3, Jet, carried, cross, dot, first, rot_z, second, value};
 use super::model::RotorModel;
+use loads_at::loads_from_sums;
 use sums::ModalSums;
 
 /// Blade pitch controls θ = θ₀ + θ_1c cos ψ + θ_1s sin ψ (rad).
@@ -173,6 +173,38 @@ pub fn evaluate_into(
     add_elastic_forces(model, q, cond.controls.pitch(psi), &mut out[..n]);
 }
 
+/// [`evaluate_into`] at two points (e.g. two azimuths of a balance), the loads of
+/// both formed in one pass ([`loads_at`](mod@loads_at)), each output bit for bit
+/// [`evaluate_into`]'s. `states[l]` is (q, q̇, q̈) of point `l`.
+pub fn evaluate_into_pair(
+    model: &RotorModel,
+    states: [[&[f64]; 3]; 2],
+    psi: [f64; 2],
+    cond: &Conditions,
+    outs: [&mut [f64]; 2],
+) {
+    let [a, b] = outs;
+    evaluate_loads_into_pair(model, states, psi, cond, [a, b]);
+    let n = model.n_modes();
+    for (l, out) in [a, b].into_iter().enumerate() {
+        let q = states[l][0];
+        add_elastic_forces(model, q, cond.controls.pitch(psi[l]), &mut out[..n]);
+    }
+}
+
+/// [`evaluate_loads_into`] at two points in one pass of the loads, each output
+/// bit for bit [`evaluate_loads_into`]'s; `states[l]` is (q, q̇, q̈) of point `l`.
+pub fn evaluate_loads_into_pair(
+    model: &RotorModel,
+    states: [[&[f64]; 3]; 2],
+    psi: [f64; 2],
+    cond: &Conditions,
+    outs: [&mut [f64]; 2],
+) {
+    let sums = states.map(|[q, qd, qdd]| ModalSums::new(model, q, qd, qdd));
+    loads_at::loads_from_sums_pair(model, [&sums[0], &sums[1]], psi, [cond, cond], outs);
+}
+
 /// [`evaluate_into`] without the elastic forces: −Q (inertia and air loads) and
 /// the hub loads. The elastic part depends on q and θ(ψ) only; linearizations
 /// take its tangent analytically ([`elastic_tangent`](super::elastic::elastic_tangent)).
@@ -189,127 +221,8 @@ pub fn evaluate_loads_into(
     loads_from_sums(model, &sums, psi, cond, out);
 }
 
-/// [`evaluate_loads_into`] from the modal sums of the deformation.
-fn loads_from_sums(
-    model: &RotorModel,
-    sums: &ModalSums,
-    psi: f64,
-    cond: &Conditions,
-    out: &mut [f64],
-) {
-    let n = model.n_modes();
-    let rp = &model.rotor;
-    let k_aero = rp.aero_factor();
-    let (lift_slope, cd0) = (rp.lift_slope, rp.profile_drag);
-    let chord = rp.chord();
-    let alpha_back = rp.alpha_point_chords * chord;
-    let hub = &cond.hub;
-    let omega = hub.angular_velocity;
-    out.iter_mut().for_each(|x| *x = 0.0);
-    let (spsi, cpsi) = Jet::new(psi, 1.0, 0.0).sin_cos();
-    let c = &cond.controls;
-    let theta = Jet::constant(c.theta_0) + cpsi.scale(c.theta_1c) + spsi.scale(c.theta_1s);
-    let (st, ct) = theta.v.sin_cos();
-    let (sp, cp) = (spsi.v, cpsi.v);
-    let to_blade = |y: [f64; 3]| [cp * y[0] + sp * y[1], -sp * y[0] + cp * y[1], y[2]];
-    let mut force = [0.0; 3];
-    let mut moment = [0.0; 3];
-    for (i, p) in model.points().iter().enumerate() {
-        let [v, w, dv, dw, ph, u] = sums.jets[i];
-        let g = &sums.g[i * n..(i + 1) * n];
-        let t = &sums.trig[i];
-        let (sa, ca) = dv.sin_cos_from(t[0], t[1]);
-        let (sb, cb) = dw.sin_cos_from(t[2], t[3]);
-        // θ + φ by the angle-addition formulas: the sums keep sin φ, cos φ.
-        let (sc, cc) = (theta + ph).sin_cos_from(st * t[5] + ct * t[4], ct * t[5] - st * t[4]);
-        let e_eta_b: JVec3 = [
-            -(ca * sb * sc) - sa * cc,
-            -(sa * sb * sc) + ca * cc,
-            cb * sc,
-        ];
-        let e_zeta_b: JVec3 = [
-            -(ca * sb * cc) + sa * sc,
-            -(sa * sb * cc) - ca * sc,
-            cb * cc,
-        ];
-        let p0_b: JVec3 = [Jet::constant(p.r) + u, v, w];
-        let p0 = carried(&omega, &rot_z(cpsi, spsi, &p0_b));
-        let e_eta = carried(&omega, &rot_z(cpsi, spsi, &e_eta_b));
-        let e_zeta = carried(&omega, &rot_z(cpsi, spsi, &e_zeta_b));
-        let x0 = value(&p0);
-        let (v0, a0) = (first(&p0), second(&p0));
-        let vel0: [f64; 3] = std::array::from_fn(|i| hub.velocity[i] + v0[i]);
-        let acc0: [f64; 3] = std::array::from_fn(|i| hub.acceleration[i] + a0[i]);
-        let (en, ez) = (value(&e_eta), value(&e_zeta));
-        let (den, dden, ddez) = (first(&e_eta), second(&e_eta), second(&e_zeta));
-
-        // Quasi-steady aerodynamics from the relative air velocity.
-        let eta_alpha = p.x_a - alpha_back;
-        let rel: [f64; 3] = std::array::from_fn(|i| {
-            let air = if i == 2 { -cond.inflow } else { 0.0 };
-            air - vel0[i] - eta_alpha * den[i]
-        });
-        let ut = -dot(&rel, &en);
-        let up = dot(&rel, &ez);
-        let umag = (ut * ut + up * up).sqrt();
-        let (f_eta, f_zeta) = if umag > 0.0 {
-            (
-                k_aero * (lift_slope * ut * up * up / umag - cd0 * umag * ut),
-                k_aero * (lift_slope * ut * ut * up / umag + cd0 * umag * up),
-            )
-        } else {
-            (0.0, 0.0)
-        };
-        let fa: [f64; 3] = std::array::from_fn(|i| f_eta * en[i] + f_zeta * ez[i]);
-        // Pitch-rate couple τ about e_x = e_η × e_ζ: as a δe_η coefficient τ e_ζ its
-        // virtual work is τ e_ζ·(δϑ × e_η) = τ δϑ·e_x.
-        let mut tau = k_aero * chord * chord * umag * rp.pitch_rate_moment * dot(&den, &ez);
-        if rp.section_moment != 0.0 {
-            // c_m,ac: the couple ½ρc²U²c_m,ac about the AC (nose up positive).
-            tau += k_aero * chord * umag * umag * rp.section_moment;
-        }
-
-        // Load per length at the EA (f0) and the coefficients of δe_η and δe_ζ.
-        let f0: [f64; 3] = std::array::from_fn(|i| -p.mass * acc0[i] - p.mass_xi * dden[i] + fa[i]);
-        let feta: [f64; 3] = std::array::from_fn(|i| {
-            -p.mass_xi * acc0[i] - p.mass_k2 * dden[i] + p.x_a * fa[i] + tau * ez[i]
-        });
-        let fzeta: [f64; 3] = std::array::from_fn(|i| -p.mass_k1 * ddez[i]);
-
-        let (f0b, fetab, fzetab) = (to_blade(f0), to_blade(feta), to_blade(fzeta));
-        let (sa, ca, sb, cb, sc, cc) = (sa.v, ca.v, sb.v, cb.v, sc.v, cc.v);
-        let deta_da = [sa * sb * sc - ca * cc, -ca * sb * sc - sa * cc, 0.0];
-        let deta_db = [-ca * cb * sc, -sa * cb * sc, -sb * sc];
-        let dzeta_da = [sa * sb * cc + ca * sc, -ca * sb * cc + sa * sc, 0.0];
-        let dzeta_db = [-ca * cb * cc, -sa * cb * cc, -sb * cc];
-        let enb = value(&e_eta_b);
-        let ezb = value(&e_zeta_b);
-        // ∂e_η/∂θ = e_ζ and ∂e_ζ/∂θ = −e_η.
-        let s_a = dot(&fetab, &deta_da) + dot(&fzetab, &dzeta_da);
-        let s_b = dot(&fetab, &deta_db) + dot(&fzetab, &dzeta_db);
-        let s_c = dot(&fetab, &ezb) - dot(&fzetab, &enb);
-        for (k, s) in p.shapes.iter().enumerate() {
-            let qk = -f0b[0] * g[k]
-                + f0b[1] * s.v
-                + f0b[2] * s.w
-                + s_a * s.dv
-                + s_b * s.dw
-                + s_c * s.phi;
-            out[k] -= p.weight * qk;
-        }
-        let m_arm = cross(&x0, &f0);
-        let m_eta = cross(&en, &feta);
-        let m_zeta = cross(&ez, &fzeta);
-        for i in 0..3 {
-            force[i] += p.weight * f0[i];
-            moment[i] += p.weight * (m_arm[i] + m_eta[i] + m_zeta[i]);
-        }
-    }
-    out[n..n + 3].copy_from_slice(&force);
-    out[n + 3..n + 6].copy_from_slice(&moment);
-}
-
 mod linearize;
+mod loads_at;
 mod mass;
 mod sums;
 #[cfg(test)]

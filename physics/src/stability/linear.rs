@@ -30,7 +30,9 @@ use super::error::StabilityError;
 use crate::rotor::RotorModel;
 use crate::rotor::elastic::elastic_tangent;
 use crate::rotor::harmonic::PeriodicState;
-use crate::rotor::residual::{Conditions, evaluate_loads_into, output_len};
+use crate::rotor::residual::{
+    Conditions, evaluate_loads_into, evaluate_loads_into_pair, output_len,
+};
 
 /// Mass M = ∂R/∂q̈, damping C = ∂R/∂q̇ and stiffness K = ∂R/∂q (N×N,
 /// m0Ω²R³ per unit modal coordinate, time by 1/Ω) at one azimuth.
@@ -89,41 +91,53 @@ pub fn modal_matrices(
 ) -> ModalMatrices {
     let n = model.n_modes();
     let m = output_len(n);
-    let mut x: Vec<f64> = [q, qd, qdd].concat();
-    let eval = |x: &[f64], out: &mut [f64]| {
-        evaluate_loads_into(model, &x[..n], &x[n..2 * n], &x[2 * n..], psi, cond, out);
-    };
+    let x: Vec<f64> = [q, qd, qdd].concat();
     let scales: Vec<f64> = model.basis.shapes.iter().map(mode_scale).collect();
     let mut f0 = vec![0.0; m];
-    eval(&x, &mut f0);
+    evaluate_loads_into(model, q, qd, qdd, psi, cond, &mut f0);
     let (mut fp, mut fm) = (vec![0.0; m], vec![0.0; m]);
     let mut mats = [
         DMatrix::zeros(n, n),
         DMatrix::zeros(n, n),
         DMatrix::zeros(n, n),
     ];
-    // Affine in q̈: a unit step is exact and keeps round-off at ε|R|.
-    const MASS_STEP: f64 = 1.0;
-    for j in 0..3 * n {
-        let xj = x[j];
+    // Each difference's two evaluations in one pass of the loads (bit for bit
+    // two evaluations, `evaluate_loads_into_pair`): xa and xb are x moved.
+    let (mut xa, mut xb) = (x.clone(), x.clone());
+    for j in 0..2 * n {
         let (block, col) = (j / n, j % n);
-        if block == 2 {
-            x[j] = xj + MASS_STEP;
-            eval(&x, &mut fp);
-            for i in 0..n {
-                mats[2][(i, col)] = (fp[i] - f0[i]) / MASS_STEP;
-            }
+        let xj = x[j];
+        let h = step * xj.abs().max(1.0) / scales[col];
+        (xa[j], xb[j]) = (xj + h, xj - h);
+        let states = [split3(&xa, n), split3(&xb, n)];
+        evaluate_loads_into_pair(model, states, [psi; 2], cond, [&mut fp, &mut fm]);
+        (xa[j], xb[j]) = (xj, xj);
+        for i in 0..n {
+            mats[block][(i, col)] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    // Affine in q̈: a unit step is exact and keeps round-off at ε|R|. Two
+    // columns at a time.
+    const MASS_STEP: f64 = 1.0;
+    let columns: Vec<usize> = (2 * n..3 * n).collect();
+    for pair in columns.chunks(2) {
+        let (ja, jb) = (pair[0], pair.get(1).copied());
+        xa[ja] = x[ja] + MASS_STEP;
+        if let Some(jb) = jb {
+            xb[jb] = x[jb] + MASS_STEP;
+            let states = [split3(&xa, n), split3(&xb, n)];
+            evaluate_loads_into_pair(model, states, [psi; 2], cond, [&mut fp, &mut fm]);
+            xb[jb] = x[jb];
         } else {
-            let h = step * xj.abs().max(1.0) / scales[col];
-            x[j] = xj + h;
-            eval(&x, &mut fp);
-            x[j] = xj - h;
-            eval(&x, &mut fm);
+            let [qa, qda, qdda] = split3(&xa, n);
+            evaluate_loads_into(model, qa, qda, qdda, psi, cond, &mut fp);
+        }
+        xa[ja] = x[ja];
+        for (j, f) in pair.iter().zip([&fp, &fm]) {
             for i in 0..n {
-                mats[block][(i, col)] = (fp[i] - fm[i]) / (2.0 * h);
+                mats[2][(i, j % n)] = (f[i] - f0[i]) / MASS_STEP;
             }
         }
-        x[j] = xj;
     }
     let [mut stiffness, damping, mass] = mats;
     // The elastic forces depend on q and θ(ψ) only: their tangent analytically,
@@ -134,6 +148,11 @@ pub fn modal_matrices(
         damping,
         stiffness,
     }
+}
+
+/// (q, q̇, q̈) of a stacked state of N coordinates each.
+fn split3(x: &[f64], n: usize) -> [&[f64]; 3] {
+    [&x[..n], &x[n..2 * n], &x[2 * n..]]
 }
 
 /// Largest nodal |v|, |w|, |v'|, |w'|, |φ| of a mode shape, at least 1.

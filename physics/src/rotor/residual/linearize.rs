@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::super::elastic::{Curvatures, add_elastic_forces, deformation_at, elastic_tangent};
 use super::super::model::RotorModel;
+use super::loads_at::loads_from_sums_pair;
 use super::sums::ModalSums;
 use super::{Conditions, N_PARAMS, evaluate_into, loads_from_sums, mass, output_len};
 
@@ -274,7 +275,9 @@ fn differenced(
 /// q, q̇ and parameter columns by differences (see [`LinearizeOptions`]) at each
 /// of `conds`, the modal sums moved by each step rather than summed again
 /// ([`ModalSums`]) and each moved copy used for every condition; the q̈ columns
-/// are left zero.
+/// are left zero. The evaluations go two at a time ([`loads_from_sums_pair`]):
+/// the +h and −h of a column (central) or two columns (forward), and the
+/// parameter steps.
 fn differenced_loads(
     model: &RotorModel,
     q: &[f64],
@@ -286,77 +289,121 @@ fn differenced_loads(
 ) -> Vec<(Vec<f64>, DMatrix<f64>)> {
     let n = model.n_modes();
     let m = output_len(n);
+    let (step, central) = (options.step, options.central);
     let base = ModalSums::new(model, q, qd, qdd);
-    let mut moved = base.clone();
     let mut parts: Vec<(Vec<f64>, DMatrix<f64>)> = conds
         .iter()
-        .map(|cond| {
-            let mut f0 = vec![0.0; m];
-            loads_from_sums(model, &base, psi, cond, &mut f0);
-            (f0, DMatrix::zeros(m, 3 * n + N_PARAMS))
-        })
+        .map(|_| (vec![0.0; m], DMatrix::zeros(m, 3 * n + N_PARAMS)))
         .collect();
-    let (mut fp, mut fm) = (
-        vec![vec![0.0; m]; conds.len()],
-        vec![vec![0.0; m]; conds.len()],
-    );
-    let (step, central) = (options.step, options.central);
-    let mut x: Vec<f64> = [q, qd].concat();
     // Column j from the outputs at +h_p (fp) and, if central, at −h_m (fm).
-    let column = |(f0, jac): &mut (Vec<f64>, DMatrix<f64>),
-                  j: usize,
-                  hp: f64,
-                  hm: f64,
-                  fp: &[f64],
-                  fm: &[f64]| {
-        for i in 0..m {
-            jac[(i, j)] = if central {
-                (fp[i] - fm[i]) / (hp + hm)
-            } else {
-                (fp[i] - f0[i]) / hp
-            };
-        }
-    };
-    for j in 0..2 * n {
-        let (l, rate) = (j % n, j >= n);
-        let xj = x[j];
-        let h = step * xj.abs().max(1.0);
-        // The steps as represented, so that the sums and the coordinates agree.
-        x[j] = xj + h;
-        let hp = x[j] - xj;
-        base.moved_into(&mut moved, model, l, hp, rate, &x[..n], &x[n..], qdd);
-        for (cond, out) in conds.iter().zip(&mut fp) {
-            loads_from_sums(model, &moved, psi, cond, out);
-        }
-        let mut hm = 0.0;
-        if central {
-            x[j] = xj - h;
-            hm = xj - x[j];
-            base.moved_into(&mut moved, model, l, -hm, rate, &x[..n], &x[n..], qdd);
-            for (cond, out) in conds.iter().zip(&mut fm) {
-                loads_from_sums(model, &moved, psi, cond, out);
+    let column =
+        |jac: &mut DMatrix<f64>, f0: &[f64], j: usize, hp: f64, hm: f64, fp: &[f64], fm: &[f64]| {
+            for i in 0..m {
+                jac[(i, j)] = if central {
+                    (fp[i] - fm[i]) / (hp + hm)
+                } else {
+                    (fp[i] - f0[i]) / hp
+                };
             }
-        }
-        x[j] = xj;
-        for ((part, fp), fm) in parts.iter_mut().zip(&fp).zip(&fm) {
-            column(part, j, hp, hm, fp, fm);
-        }
-    }
-    for ((cond, part), (fp, fm)) in conds.iter().zip(&mut parts).zip(fp.iter_mut().zip(&mut fm)) {
+        };
+    // The outputs at the base sums: the condition itself, then each parameter
+    // column's steps (+, and − if central), two at a time.
+    let mut outs = [vec![0.0; m], vec![0.0; m]];
+    for (cond, (f0, jac)) in conds.iter().zip(&mut parts) {
         let p = cond.to_array();
+        // (condition, column, signed step as represented; 0 for the condition).
+        let mut evals = vec![(*cond, usize::MAX, 0.0)];
         for j in (0..N_PARAMS).filter(|&j| options.parameters[j]) {
             let h = step * p[j].abs().max(1.0);
             let mut pp = p;
             pp[j] = p[j] + h;
-            let hp = pp[j] - p[j];
-            loads_from_sums(model, &base, psi, &Conditions::from_array(&pp), fp);
-            let mut hm = 0.0;
+            evals.push((Conditions::from_array(&pp), j, pp[j] - p[j]));
             if central {
                 pp[j] = p[j] - h;
-                hm = p[j] - pp[j];
-                loads_from_sums(model, &base, psi, &Conditions::from_array(&pp), fm);
+                evals.push((Conditions::from_array(&pp), j, pp[j] - p[j]));
             }
-            column(part, 3 * n + j, hp, hm, fp, fm);
+        }
+        let mut results: Vec<Vec<f64>> = Vec::with_capacity(evals.len());
+        for pair in evals.chunks(2) {
+            let [a, b] = &mut outs;
+            match pair {
+                [x, y] => {
+                    loads_from_sums_pair(model, [&base, &base], [psi; 2], [&x.0, &y.0], [a, b]);
+                    results.push(a.clone());
+                    results.push(b.clone());
+                }
+                [x] => {
+                    loads_from_sums(model, &base, psi, &x.0, a);
+                    results.push(a.clone());
+                }
+                _ => unreachable!("chunks of two"),
+            }
+        }
+        f0.copy_from_slice(&results[0]);
+        let per = if central { 2 } else { 1 };
+        for (k, e) in evals[1..].chunks(per).enumerate() {
+            let r = 1 + k * per;
+            let (hp, hm, fm) = if central {
+                (e[0].2, -e[1].2, &results[r + 1])
+            } else {
+                (e[0].2, 0.0, &results[r])
+            };
+            column(jac, f0, 3 * n + e[0].1, hp, hm, &results[r], fm);
+        }
+    }
+    // The state columns: the sums moved by each step (+h, and −h if central),
+    // two moves at a time, each pair evaluated at every condition.
+    let mut x: Vec<f64> = [q, qd].concat();
+    let moves: Vec<(usize, bool)> = (0..2 * n)
+        .flat_map(|j| {
+            let plus = std::iter::once((j, true));
+            plus.chain(central.then_some((j, false)))
+        })
+        .collect();
+    let mut moved = [base.clone(), base.clone()];
+    let mut res: Vec<[Vec<f64>; 2]> = conds.iter().map(|_| [vec![0.0; m], vec![0.0; m]]).collect();
+    for pair in moves.chunks(2) {
+        // The steps as represented, so that the sums and the coordinates agree.
+        let mut steps = [0.0; 2];
+        for (slot, &(j, plus)) in pair.iter().enumerate() {
+            let (l, rate) = (j % n, j >= n);
+            let xj = x[j];
+            let h = step * xj.abs().max(1.0);
+            x[j] = if plus { xj + h } else { xj - h };
+            steps[slot] = x[j] - xj;
+            base.moved_into(
+                &mut moved[slot],
+                model,
+                l,
+                steps[slot],
+                rate,
+                &x[..n],
+                &x[n..],
+                qdd,
+            );
+            x[j] = xj;
+        }
+        for (cond, [a, b]) in conds.iter().zip(&mut res) {
+            if pair.len() == 2 {
+                loads_from_sums_pair(
+                    model,
+                    [&moved[0], &moved[1]],
+                    [psi; 2],
+                    [cond, cond],
+                    [a, b],
+                );
+            } else {
+                loads_from_sums(model, &moved[0], psi, cond, a);
+            }
+        }
+        for ((f0, jac), [a, b]) in parts.iter_mut().zip(&res) {
+            if central {
+                column(jac, f0, pair[0].0, steps[0], -steps[1], a, b);
+            } else {
+                for (slot, &(j, _)) in pair.iter().enumerate() {
+                    column(jac, f0, j, steps[slot], 0.0, [a, b][slot], a);
+                }
+            }
         }
     }
     parts

@@ -24,6 +24,10 @@ pub(super) struct ModalSums {
 }
 
 impl ModalSums {
+    pub(super) fn n_modes(&self) -> usize {
+        self.n
+    }
+
     pub(super) fn new(model: &RotorModel, q: &[f64], qd: &[f64], qdd: &[f64]) -> Self {
         let n = model.n_modes();
         let points = model.points();

@@ -316,3 +316,56 @@ fn linearizing_conditions_together_gives_each_its_own_bits() {
         }
     }
 }
+
+/// The loads of two evaluations in one pass (two lanes) are, bit for bit, the
+/// two evaluations made one at a time: different states, azimuths and
+/// conditions in the two lanes, and the pair of full residuals too.
+#[test]
+fn two_lanes_give_each_evaluation_its_own_bits() {
+    use super::loads_at::{loads_from_sums, loads_from_sums_pair};
+    let model = offset_fe_model();
+    let n = model.n_modes();
+    let state = |phase: f64| -> [Vec<f64>; 3] {
+        let amp = |k: usize, p: f64| 0.02 / mode_scale(model, k) * (1.7 * k as f64 + p).cos();
+        [0.0, 1.0, 2.0].map(|d| (0..n).map(|k| amp(k, phase + d)).collect())
+    };
+    let (sa, sb) = (state(0.2), state(1.9));
+    let cond = |t0: f64, u: f64, qr: f64| Conditions {
+        controls: Controls {
+            theta_0: t0,
+            theta_1c: 0.01,
+            theta_1s: -0.08,
+        },
+        hub: HubMotion {
+            velocity: [u, 0.001, 0.02],
+            angular_velocity: [0.0, qr, 0.0],
+            acceleration: [0.0, 0.0, qr * qr],
+        },
+        inflow: 0.04,
+    };
+    let (ca, cb) = (cond(0.15, -0.3, 0.0), cond(0.2, -0.05, 0.02));
+    let (pa, pb) = (0.3, 4.4);
+    let sums_a = ModalSums::new(model, &sa[0], &sa[1], &sa[2]);
+    let sums_b = ModalSums::new(model, &sb[0], &sb[1], &sb[2]);
+    let m = output_len(n);
+    let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<u64>>();
+    let (mut one_a, mut one_b) = (vec![0.0; m], vec![0.0; m]);
+    loads_from_sums(model, &sums_a, pa, &ca, &mut one_a);
+    loads_from_sums(model, &sums_b, pb, &cb, &mut one_b);
+    let (mut two_a, mut two_b) = (vec![1.0; m], vec![1.0; m]);
+    let pair = [&sums_a, &sums_b];
+    loads_from_sums_pair(model, pair, [pa, pb], [&ca, &cb], [&mut two_a, &mut two_b]);
+    assert_eq!(bits(&two_a), bits(&one_a));
+    assert_eq!(bits(&two_b), bits(&one_b));
+    // The lanes hold different evaluations.
+    assert_ne!(bits(&one_a), bits(&one_b));
+    // Full residuals at two azimuths.
+    let states = [[&sa[0][..], &sa[1], &sa[2]], [&sb[0][..], &sb[1], &sb[2]]];
+    let (mut ra, mut rb) = (vec![0.0; m], vec![0.0; m]);
+    evaluate_into_pair(model, states, [pa, pb], &ca, [&mut ra, &mut rb]);
+    let mut alone = vec![0.0; m];
+    evaluate_into(model, &sa[0], &sa[1], &sa[2], pa, &ca, &mut alone);
+    assert_eq!(bits(&ra), bits(&alone));
+    evaluate_into(model, &sb[0], &sb[1], &sb[2], pb, &ca, &mut alone);
+    assert_eq!(bits(&rb), bits(&alone));
+}

@@ -1,0 +1,262 @@
+//! Two evaluations of the same arithmetic side by side: [`F2`] holds two f64
+//! lanes and does each operation on both at once (SSE2 on x86-64, which every
+//! x86-64 processor has; plain pairs elsewhere). Each lane is rounded exactly as
+//! the scalar operation is (IEEE 754 add, subtract, multiply, divide and square
+//! root are correctly rounded; no fused multiply-add is formed), so code written
+//! once over [`Lane`] gives, in each lane of `F2`, the bits it gives in `f64`.
+//! The loads of the implicit formulation use it to evaluate two differenced
+//! columns, or two azimuths, in one pass (`residual.rs`).
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// A number type the loads are written over: `f64`, or two f64 lanes ([`F2`]).
+/// Mixed operations with an `f64` scalar take the scalar on the right
+/// (`x * k`): multiplication and addition commute exactly, so `k * x` and
+/// `x * k` round the same.
+pub trait Lane:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + Mul<f64, Output = Self>
+    + Add<f64, Output = Self>
+{
+    /// The scalar in every lane.
+    fn splat(x: f64) -> Self;
+    fn sqrt(self) -> Self;
+    /// (sin, cos) of each lane (libm's, lane by lane).
+    fn sin_cos(self) -> (Self, Self);
+    /// `a` in the lanes where `self > 0`, `b` in the others (NaN: `b`).
+    fn if_positive(self, a: Self, b: Self) -> Self;
+}
+
+impl Lane for f64 {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        f64::sin_cos(self)
+    }
+    #[inline(always)]
+    fn if_positive(self, a: Self, b: Self) -> Self {
+        if self > 0.0 { a } else { b }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod imp {
+    use std::arch::x86_64::*;
+    use std::ops::{Add, Div, Mul, Neg, Sub};
+
+    /// Two f64 lanes in one SSE2 register.
+    #[derive(Clone, Copy, Debug)]
+    pub struct F2(__m128d);
+
+    // SAFETY (every `unsafe` block below): SSE2 is part of the x86-64 baseline,
+    // so these intrinsics are available on every x86-64 target.
+    impl F2 {
+        #[inline(always)]
+        pub fn new(a: f64, b: f64) -> Self {
+            unsafe { F2(_mm_set_pd(b, a)) }
+        }
+        #[inline(always)]
+        pub fn lanes(self) -> [f64; 2] {
+            let mut out = [0.0; 2];
+            unsafe { _mm_storeu_pd(out.as_mut_ptr(), self.0) };
+            out
+        }
+        #[inline(always)]
+        pub fn splat(x: f64) -> Self {
+            unsafe { F2(_mm_set1_pd(x)) }
+        }
+        #[inline(always)]
+        pub fn sqrt(self) -> Self {
+            unsafe { F2(_mm_sqrt_pd(self.0)) }
+        }
+        #[inline(always)]
+        pub fn if_positive(self, a: Self, b: Self) -> Self {
+            unsafe {
+                let mask = _mm_cmpgt_pd(self.0, _mm_setzero_pd());
+                F2(_mm_or_pd(_mm_and_pd(mask, a.0), _mm_andnot_pd(mask, b.0)))
+            }
+        }
+    }
+
+    macro_rules! binary {
+        ($tr:ident, $f:ident, $op:ident) => {
+            impl $tr for F2 {
+                type Output = F2;
+                #[inline(always)]
+                fn $f(self, o: F2) -> F2 {
+                    unsafe { F2($op(self.0, o.0)) }
+                }
+            }
+        };
+    }
+    binary!(Add, add, _mm_add_pd);
+    binary!(Sub, sub, _mm_sub_pd);
+    binary!(Mul, mul, _mm_mul_pd);
+    binary!(Div, div, _mm_div_pd);
+
+    impl Neg for F2 {
+        type Output = F2;
+        #[inline(always)]
+        fn neg(self) -> F2 {
+            // Flip the sign bits, as scalar negation does (also of 0 and NaN).
+            unsafe { F2(_mm_xor_pd(self.0, _mm_set1_pd(-0.0))) }
+        }
+    }
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+mod imp {
+    use std::ops::{Add, Div, Mul, Neg, Sub};
+
+    /// Two f64 lanes.
+    #[derive(Clone, Copy, Debug)]
+    pub struct F2([f64; 2]);
+
+    impl F2 {
+        #[inline(always)]
+        pub fn new(a: f64, b: f64) -> Self {
+            F2([a, b])
+        }
+        #[inline(always)]
+        pub fn lanes(self) -> [f64; 2] {
+            self.0
+        }
+        #[inline(always)]
+        pub fn splat(x: f64) -> Self {
+            F2([x, x])
+        }
+        #[inline(always)]
+        pub fn sqrt(self) -> Self {
+            F2(self.0.map(f64::sqrt))
+        }
+        #[inline(always)]
+        pub fn if_positive(self, a: Self, b: Self) -> Self {
+            F2(std::array::from_fn(|i| {
+                if self.0[i] > 0.0 { a.0[i] } else { b.0[i] }
+            }))
+        }
+    }
+
+    macro_rules! binary {
+        ($tr:ident, $f:ident, $op:tt) => {
+            impl $tr for F2 {
+                type Output = F2;
+                #[inline(always)]
+                fn $f(self, o: F2) -> F2 {
+                    F2([self.0[0] $op o.0[0], self.0[1] $op o.0[1]])
+                }
+            }
+        };
+    }
+    binary!(Add, add, +);
+    binary!(Sub, sub, -);
+    binary!(Mul, mul, *);
+    binary!(Div, div, /);
+
+    impl Neg for F2 {
+        type Output = F2;
+        #[inline(always)]
+        fn neg(self) -> F2 {
+            F2([-self.0[0], -self.0[1]])
+        }
+    }
+}
+
+pub use imp::F2;
+
+impl Mul<f64> for F2 {
+    type Output = F2;
+    #[inline(always)]
+    fn mul(self, k: f64) -> F2 {
+        self * F2::splat(k)
+    }
+}
+
+impl Add<f64> for F2 {
+    type Output = F2;
+    #[inline(always)]
+    fn add(self, k: f64) -> F2 {
+        self + F2::splat(k)
+    }
+}
+
+impl Lane for F2 {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        F2::splat(x)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        F2::sqrt(self)
+    }
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        let [a, b] = self.lanes();
+        let ((sa, ca), (sb, cb)) = (a.sin_cos(), b.sin_cos());
+        (F2::new(sa, sb), F2::new(ca, cb))
+    }
+    #[inline(always)]
+    fn if_positive(self, a: Self, b: Self) -> Self {
+        F2::if_positive(self, a, b)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each lane of every operation has the bits of the scalar operation, over
+    /// operands that round (thirds, square roots of non-squares, huge and tiny
+    /// magnitudes, signed zeros, subnormals, infinities, NaN).
+    #[test]
+    fn each_lane_rounds_as_the_scalar_operation() {
+        let xs = [
+            1.0 / 3.0,
+            -2.0f64.sqrt(),
+            1e300,
+            -1e-300,
+            0.0,
+            -0.0,
+            5e-324,
+            f64::INFINITY,
+            f64::NAN,
+            7.25,
+            -0.1,
+        ];
+        let bits = |x: f64| x.to_bits();
+        for &a in &xs {
+            for &b in &xs {
+                let (pa, pb) = (F2::new(a, b), F2::new(b, a));
+                let check = |v: F2, s0: f64, s1: f64| {
+                    let [l0, l1] = v.lanes();
+                    assert_eq!((bits(l0), bits(l1)), (bits(s0), bits(s1)), "{a:e} {b:e}");
+                };
+                check(pa + pb, a + b, b + a);
+                check(pa - pb, a - b, b - a);
+                check(pa * pb, a * b, b * a);
+                check(pa / pb, a / b, b / a);
+                check(-pa, -a, -b);
+                check(pa * 3.7, a * 3.7, b * 3.7);
+                check(pa + 0.3, a + 0.3, b + 0.3);
+                check(Lane::sqrt(pa), a.sqrt(), b.sqrt());
+                let (s, c) = Lane::sin_cos(pa);
+                check(s, a.sin_cos().0, b.sin_cos().0);
+                check(c, a.sin_cos().1, b.sin_cos().1);
+                let (ia, ib) = (Lane::if_positive(a, b, 9.0), Lane::if_positive(b, a, 9.0));
+                check(pa.if_positive(pb, F2::splat(9.0)), ia, ib);
+            }
+        }
+    }
+}
