@@ -201,7 +201,7 @@ pub fn evaluate_loads_into_pair(
     cond: &Conditions,
     outs: [&mut [f64]; 2],
 ) {
-    let sums = states.map(|[q, qd, qdd]| ModalSums::new(model, q, qd, qdd));
+    let sums = ModalSums::new_pair(model, states);
     loads_at::loads_from_sums_pair(model, [&sums[0], &sums[1]], psi, [cond, cond], outs);
 }
 

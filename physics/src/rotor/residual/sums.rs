@@ -4,7 +4,8 @@
 //! each sum by the step times mode l's shape (and the foreshortening gradient
 //! by the step times a column of G), O(N) per point instead of O(N²).
 
-use super::super::jet::Jet;
+use super::super::jet::{Jet, JetOf};
+use super::super::lanes::{F2, Lane};
 use super::super::model::RotorModel;
 
 /// At each span point: v, w, v', w', φ and the foreshortening
@@ -38,40 +39,56 @@ impl ModalSums {
             gd: vec![0.0; points.len() * n],
             trig: Vec::new(),
         };
-        for (i, p) in points.iter().enumerate() {
-            let mut j = [Jet::default(); 6];
-            for (k, s) in p.shapes.iter().enumerate() {
-                let qk = Jet::new(q[k], qd[k], qdd[k]);
-                j[0] = j[0] + qk.scale(s.v);
-                j[1] = j[1] + qk.scale(s.w);
-                j[2] = j[2] + qk.scale(s.dv);
-                j[3] = j[3] + qk.scale(s.dw);
-                j[4] = j[4] + qk.scale(s.phi);
-            }
-            for k in 0..n {
-                let row = &p.foreshortening[k * n..(k + 1) * n];
-                sums.g[i * n + k] = row.iter().zip(q).map(|(a, b)| a * b).sum();
-                sums.gd[i * n + k] = row.iter().zip(qd).map(|(a, b)| a * b).sum();
-            }
-            sums.jets.push(j);
+        for i in 0..points.len() {
+            let (g, gd) = (
+                &mut sums.g[i * n..(i + 1) * n],
+                &mut sums.gd[i * n..(i + 1) * n],
+            );
+            sums.jets.push(point_sums(model, i, q, qd, qdd, g, gd));
         }
-        sums.foreshortening(q, qd, qdd);
         sums.trig = sums.jets.iter().map(trig).collect();
         sums
     }
 
-    /// u from g and ġ (G symmetric): u = −½ q·g, u̇ = −q̇·g, ü = −(q̈·g + q̇·ġ).
+    /// [`new`](Self::new) at two states (`states[l]` = (q, q̇, q̈)) in one pass,
+    /// two lanes ([`F2`]), each bit for bit [`new`](Self::new)'s.
+    pub(super) fn new_pair(model: &RotorModel, states: [[&[f64]; 3]; 2]) -> [Self; 2] {
+        let n = model.n_modes();
+        let points = model.points();
+        let [a, b] = states;
+        let lanes = |k: usize| -> Vec<F2> { (0..n).map(|l| F2::new(a[k][l], b[k][l])).collect() };
+        let (q, qd, qdd) = (lanes(0), lanes(1), lanes(2));
+        let empty = || Self {
+            n,
+            jets: Vec::with_capacity(points.len()),
+            g: vec![0.0; points.len() * n],
+            gd: vec![0.0; points.len() * n],
+            trig: Vec::with_capacity(points.len()),
+        };
+        let mut out = [empty(), empty()];
+        let (mut g, mut gd) = (vec![F2::splat(0.0); n], vec![F2::splat(0.0); n]);
+        for i in 0..points.len() {
+            let jets = point_sums(model, i, &q, &qd, &qdd, &mut g, &mut gd);
+            for (lane, sums) in out.iter_mut().enumerate() {
+                let pick = |x: F2| x.lanes()[lane];
+                let j = jets.map(|j| Jet::new(pick(j.v), pick(j.d), pick(j.dd)));
+                sums.trig.push(trig(&j));
+                sums.jets.push(j);
+                for k in 0..n {
+                    sums.g[i * n + k] = pick(g[k]);
+                    sums.gd[i * n + k] = pick(gd[k]);
+                }
+            }
+        }
+        out
+    }
+
+    /// u from g and ġ (G symmetric): [`foreshortening_jet`] at each point.
     fn foreshortening(&mut self, q: &[f64], qd: &[f64], qdd: &[f64]) {
         let n = self.n;
         for (i, j) in self.jets.iter_mut().enumerate() {
             let (g, gd) = (&self.g[i * n..(i + 1) * n], &self.gd[i * n..(i + 1) * n]);
-            let (mut v, mut d, mut dd) = (0.0, 0.0, 0.0);
-            for k in 0..n {
-                v += q[k] * g[k];
-                d += qd[k] * g[k];
-                dd += qdd[k] * g[k] + qd[k] * gd[k];
-            }
-            j[5] = Jet::new(-0.5 * v, -d, -dd);
+            j[5] = foreshortening_jet(q, qd, qdd, g, gd);
         }
     }
 
@@ -124,6 +141,56 @@ impl ModalSums {
             }
         }
     }
+}
+
+/// At span point `i`: [v, w, v', w', φ, u] as jets, and g = G q, ġ = G q̇ into
+/// `g`, `gd` (N each), over a lane type (the sums as `f64` iterator sums
+/// form them: from −0.0, in order).
+fn point_sums<S: Lane>(
+    model: &RotorModel,
+    i: usize,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    g: &mut [S],
+    gd: &mut [S],
+) -> [JetOf<S>; 6] {
+    let n = model.n_modes();
+    let p = &model.points()[i];
+    let zero = JetOf::constant(S::splat(0.0));
+    let mut j = [zero; 6];
+    for (k, s) in p.shapes.iter().enumerate() {
+        let qk = JetOf::new(q[k], qd[k], qdd[k]);
+        j[0] = j[0] + qk.scale(s.v);
+        j[1] = j[1] + qk.scale(s.w);
+        j[2] = j[2] + qk.scale(s.dv);
+        j[3] = j[3] + qk.scale(s.dw);
+        j[4] = j[4] + qk.scale(s.phi);
+    }
+    for k in 0..n {
+        let row = &p.foreshortening[k * n..(k + 1) * n];
+        let (mut a, mut b) = (S::splat(-0.0), S::splat(-0.0));
+        for ((r, x), y) in row.iter().zip(q).zip(qd) {
+            a = a + *x * *r;
+            b = b + *y * *r;
+        }
+        (g[k], gd[k]) = (a, b);
+    }
+    j[5] = foreshortening_jet(q, qd, qdd, g, gd);
+    j
+}
+
+/// u = −½ q·g, u̇ = −q̇·g, ü = −(q̈·g + q̇·ġ) as a jet (G symmetric).
+#[inline(always)]
+fn foreshortening_jet<S: Lane>(q: &[S], qd: &[S], qdd: &[S], g: &[S], gd: &[S]) -> JetOf<S> {
+    let z = S::splat(0.0);
+    let (mut v, mut d, mut dd) = (z, z, z);
+    for k in 0..q.len() {
+        v = v + q[k] * g[k];
+        d = d + qd[k] * g[k];
+        dd = dd + (qdd[k] * g[k] + qd[k] * gd[k]);
+    }
+    JetOf::new(v * -0.5, -d, -dd)
 }
 
 /// sin, cos of the values of v', w', φ.
