@@ -21,8 +21,8 @@ use super::model::RotorModel;
 use super::newton;
 use super::params::Numerics;
 use super::residual::{
-    Conditions, LinearizeMethod, LinearizeOptions, N_PARAMS, evaluate_into, evaluate_into_pair,
-    linearize_many, output_len,
+    Conditions, LinearizeMethod, LinearizeOptions, N_PARAMS, evaluate_into_many, linearize_many,
+    output_len,
 };
 
 /// Fourier coefficients of the modal coordinates. Layout: coefficient index c
@@ -194,29 +194,19 @@ pub fn balance_using(
     let nc = state.n_coef();
     let np = numerics.azimuth_points.max(2 * state.harmonics + 1);
     let mut acc = Accumulated::new(n * nc);
-    let mut outs = [vec![0.0; output_len(n)], vec![0.0; output_len(n)]];
+    // Every azimuth's outputs, several in one pass of the loads, then added in
+    // azimuth order.
+    let psis: Vec<f64> = (0..np).map(|j| azimuth(j, np)).collect();
+    let at: Vec<_> = psis.iter().map(|&psi| state.at(psi)).collect();
+    let states: Vec<[&[f64]; 3]> = at.iter().map(|(q, qd, qdd)| [&q[..], qd, qdd]).collect();
+    let mut outs = vec![vec![0.0; output_len(n)]; np];
+    evaluate_into_many(model, &states, &psis, cond, &mut outs);
     let mut bf = vec![(0.0, 0.0, 0.0); nc];
-    // Two azimuths at a time (one pass of the loads), added in azimuth order.
-    for j in (0..np).step_by(2) {
-        let pa = azimuth(j, np);
-        let [a, b] = &mut outs;
-        let (q, qd, qdd) = state.at(pa);
-        let psis = if j + 1 < np {
-            let pb = azimuth(j + 1, np);
-            let (qb, qdb, qddb) = state.at(pb);
-            let states = [[&q[..], &qd, &qdd], [&qb[..], &qdb, &qddb]];
-            evaluate_into_pair(model, states, [pa, pb], cond, [a, b]);
-            &[pa, pb][..]
-        } else {
-            evaluate_into(model, &q, &qd, &qdd, pa, cond, a);
-            &[pa][..]
-        };
-        for (psi, out) in psis.iter().zip(&outs) {
-            for (c, b) in bf.iter_mut().enumerate() {
-                *b = basis_function(c, *psi);
-            }
-            acc.add_outputs(out, n, &bf, np);
+    for (psi, out) in psis.iter().zip(&outs) {
+        for (c, b) in bf.iter_mut().enumerate() {
+            *b = basis_function(c, *psi);
         }
+        acc.add_outputs(out, n, &bf, np);
     }
     Balance {
         residual: acc.residual,

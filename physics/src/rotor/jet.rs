@@ -137,7 +137,11 @@ pub fn carried<S: Lane>(omega: &[S; 3], x: &[JetOf<S>; 3]) -> [JetOf<S>; 3] {
     let wx0 = cross(omega, &x0);
     let wx1 = cross(omega, &x1);
     let wwx0 = cross(omega, &wx0);
-    std::array::from_fn(|i| JetOf::new(x[i].v, x[i].d + wx0[i], x[i].dd + wx1[i] * 2.0 + wwx0[i]))
+    [
+        JetOf::new(x[0].v, x[0].d + wx0[0], x[0].dd + wx1[0] * 2.0 + wwx0[0]),
+        JetOf::new(x[1].v, x[1].d + wx0[1], x[1].dd + wx1[1] * 2.0 + wwx0[1]),
+        JetOf::new(x[2].v, x[2].d + wx0[2], x[2].dd + wx1[2] * 2.0 + wwx0[2]),
+    ]
 }
 
 #[inline(always)]

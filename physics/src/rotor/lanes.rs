@@ -9,6 +9,62 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
+/// `[e(0), e(1), e(2)]` for an expression `e` of the index, written out without
+/// a closure: in the AVX build neither `std::array::from_fn` nor a closure
+/// called three times is reliably inlined, and either leaves the lanes going
+/// through memory.
+macro_rules! each3 {
+    (|$i:ident| $e:expr) => {
+        [
+            {
+                let $i = 0;
+                $e
+            },
+            {
+                let $i = 1;
+                $e
+            },
+            {
+                let $i = 2;
+                $e
+            },
+        ]
+    };
+}
+
+/// `[e(0), .., e(5)]` (see [`each3`]).
+macro_rules! each6 {
+    (|$i:ident| $e:expr) => {
+        [
+            {
+                let $i = 0;
+                $e
+            },
+            {
+                let $i = 1;
+                $e
+            },
+            {
+                let $i = 2;
+                $e
+            },
+            {
+                let $i = 3;
+                $e
+            },
+            {
+                let $i = 4;
+                $e
+            },
+            {
+                let $i = 5;
+                $e
+            },
+        ]
+    };
+}
+pub(crate) use {each3, each6};
+
 /// A number type the loads are written over: `f64`, or two f64 lanes ([`F2`]).
 /// Mixed operations with an `f64` scalar take the scalar on the right
 /// (`x * k`): multiplication and addition commute exactly, so `k * x` and
@@ -213,6 +269,165 @@ impl Lane for F2 {
     }
 }
 
+/// A lane type of several f64 lanes, filled and read lane by lane.
+pub trait Wide: Lane {
+    /// The number of lanes.
+    const N: usize;
+    /// Lane i is `f(i)`.
+    fn gather(f: impl Fn(usize) -> f64) -> Self;
+    /// Lane `i`.
+    fn lane(self, i: usize) -> f64;
+    /// The lanes into `out[..N]`.
+    fn store(self, out: &mut [f64]);
+}
+
+impl Wide for F2 {
+    const N: usize = 2;
+    #[inline(always)]
+    fn gather(f: impl Fn(usize) -> f64) -> Self {
+        F2::new(f(0), f(1))
+    }
+    #[inline(always)]
+    fn lane(self, i: usize) -> f64 {
+        self.lanes()[i]
+    }
+    #[inline(always)]
+    fn store(self, out: &mut [f64]) {
+        out[..2].copy_from_slice(&self.lanes());
+    }
+}
+
+/// Whether this processor runs [`F4`] (AVX); checked once, then cached by std.
+#[inline]
+pub fn have_f4() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+pub use wide4::F4;
+
+/// Four f64 lanes in one AVX register. Only code inside a function compiled
+/// with `#[target_feature(enable = "avx")]`, called after [`have_f4`], may use
+/// it: its operations are inlined there and use AVX instructions.
+#[cfg(target_arch = "x86_64")]
+mod wide4 {
+    use std::arch::x86_64::*;
+    use std::ops::{Add, Div, Mul, Neg, Sub};
+
+    use super::{Lane, Wide};
+
+    #[derive(Clone, Copy, Debug)]
+    pub struct F4(__m256d);
+
+    // SAFETY (every `unsafe` block below): F4 values exist only in code that
+    // runs after `have_f4()` returned true (see the module's doc), so AVX is
+    // available.
+    impl F4 {
+        #[inline(always)]
+        pub fn lanes(self) -> [f64; 4] {
+            let mut out = [0.0; 4];
+            unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+            out
+        }
+    }
+
+    macro_rules! binary {
+        ($tr:ident, $f:ident, $op:ident) => {
+            impl $tr for F4 {
+                type Output = F4;
+                #[inline(always)]
+                fn $f(self, o: F4) -> F4 {
+                    unsafe { F4($op(self.0, o.0)) }
+                }
+            }
+        };
+    }
+    binary!(Add, add, _mm256_add_pd);
+    binary!(Sub, sub, _mm256_sub_pd);
+    binary!(Mul, mul, _mm256_mul_pd);
+    binary!(Div, div, _mm256_div_pd);
+
+    impl Neg for F4 {
+        type Output = F4;
+        #[inline(always)]
+        fn neg(self) -> F4 {
+            unsafe { F4(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0))) }
+        }
+    }
+
+    impl Mul<f64> for F4 {
+        type Output = F4;
+        #[inline(always)]
+        fn mul(self, k: f64) -> F4 {
+            self * <F4 as Lane>::splat(k)
+        }
+    }
+
+    impl Add<f64> for F4 {
+        type Output = F4;
+        #[inline(always)]
+        fn add(self, k: f64) -> F4 {
+            self + <F4 as Lane>::splat(k)
+        }
+    }
+
+    impl Lane for F4 {
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            unsafe { F4(_mm256_set1_pd(x)) }
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            unsafe { F4(_mm256_sqrt_pd(self.0)) }
+        }
+        #[inline(always)]
+        fn sin_cos(self) -> (Self, Self) {
+            let [a, b, c, d] = self.lanes();
+            let (sa, ca) = a.sin_cos();
+            let (sb, cb) = b.sin_cos();
+            let (sc, cc) = c.sin_cos();
+            let (sd, cd) = d.sin_cos();
+            unsafe {
+                (
+                    F4(_mm256_set_pd(sd, sc, sb, sa)),
+                    F4(_mm256_set_pd(cd, cc, cb, ca)),
+                )
+            }
+        }
+        #[inline(always)]
+        fn if_positive(self, a: Self, b: Self) -> Self {
+            unsafe {
+                let mask = _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, _mm256_setzero_pd());
+                F4(_mm256_blendv_pd(b.0, a.0, mask))
+            }
+        }
+    }
+
+    impl Wide for F4 {
+        const N: usize = 4;
+        #[inline(always)]
+        fn gather(f: impl Fn(usize) -> f64) -> Self {
+            unsafe { F4(_mm256_set_pd(f(3), f(2), f(1), f(0))) }
+        }
+        #[inline(always)]
+        fn lane(self, i: usize) -> f64 {
+            self.lanes()[i]
+        }
+        #[inline(always)]
+        fn store(self, out: &mut [f64]) {
+            let out = &mut out[..4];
+            unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -256,6 +471,56 @@ mod tests {
                 check(c, a.sin_cos().1, b.sin_cos().1);
                 let (ia, ib) = (Lane::if_positive(a, b, 9.0), Lane::if_positive(b, a, 9.0));
                 check(pa.if_positive(pb, F2::splat(9.0)), ia, ib);
+            }
+        }
+    }
+
+    /// The same for four lanes (AVX), where the processor has it.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn each_of_four_lanes_rounds_as_the_scalar_operation() {
+        if !have_f4() {
+            eprintln!("no AVX here: F4 is not used");
+            return;
+        }
+        // SAFETY: AVX is available (checked above).
+        unsafe { four_lanes() }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn four_lanes() {
+        let xs = [
+            1.0 / 3.0,
+            -2.0f64.sqrt(),
+            1e300,
+            -0.0,
+            5e-324,
+            f64::NAN,
+            0.0,
+            -7.1,
+        ];
+        let bits = |x: f64| x.to_bits();
+        for w in xs.windows(4) {
+            for v in xs.windows(4).rev() {
+                let (a, b) = (F4::gather(|i| w[i]), F4::gather(|i| v[i]));
+                let check = |r: F4, f: &dyn Fn(f64, f64) -> f64| {
+                    for i in 0..4 {
+                        assert_eq!(bits(r.lane(i)), bits(f(w[i], v[i])), "{} {}", w[i], v[i]);
+                    }
+                };
+                check(a + b, &|x, y| x + y);
+                check(a - b, &|x, y| x - y);
+                check(a * b, &|x, y| x * y);
+                check(a / b, &|x, y| x / y);
+                check(-a, &|x, _| -x);
+                check(a * 1.7, &|x, _| x * 1.7);
+                check(Lane::sqrt(a), &|x, _| x.sqrt());
+                check(Lane::sin_cos(a).0, &|x, _| x.sin_cos().0);
+                check(Lane::sin_cos(a).1, &|x, _| x.sin_cos().1);
+                check(a.if_positive(b, F4::splat(9.0)), &|x, y| {
+                    Lane::if_positive(x, y, 9.0)
+                });
             }
         }
     }

@@ -21,6 +21,7 @@
 
 pub mod airframe;
 pub mod elastic;
+pub mod elastic_many;
 pub mod error;
 pub mod harmonic;
 pub mod jet;

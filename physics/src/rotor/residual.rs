@@ -33,6 +33,7 @@ use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
 use super::elastic::add_elastic_forces;
+use super::elastic_many::add_elastic_forces_many;
 use super::model::RotorModel;
 use loads_at::loads_from_sums;
 use sums::ModalSums;
@@ -173,36 +174,36 @@ pub fn evaluate_into(
     add_elastic_forces(model, q, cond.controls.pitch(psi), &mut out[..n]);
 }
 
-/// [`evaluate_into`] at two points (e.g. two azimuths of a balance), the loads of
-/// both formed in one pass ([`loads_at`](mod@loads_at)), each output bit for bit
-/// [`evaluate_into`]'s. `states[l]` is (q, q̇, q̈) of point `l`.
-pub fn evaluate_into_pair(
+/// [`evaluate_into`] at each of several points (e.g. azimuths of a balance) and
+/// the same conditions, the loads formed several at a time
+/// ([`loads_at`](mod@loads_at)), each output bit for bit [`evaluate_into`]'s.
+/// `states[l]` is (q, q̇, q̈) of point `l`, at azimuth `psi[l]`, into `outs[l]`.
+pub fn evaluate_into_many(
     model: &RotorModel,
-    states: [[&[f64]; 3]; 2],
-    psi: [f64; 2],
+    states: &[[&[f64]; 3]],
+    psi: &[f64],
     cond: &Conditions,
-    outs: [&mut [f64]; 2],
+    outs: &mut [Vec<f64>],
 ) {
-    let [a, b] = outs;
-    evaluate_loads_into_pair(model, states, psi, cond, [a, b]);
-    let n = model.n_modes();
-    for (l, out) in [a, b].into_iter().enumerate() {
-        let q = states[l][0];
-        add_elastic_forces(model, q, cond.controls.pitch(psi[l]), &mut out[..n]);
-    }
+    evaluate_loads_into_many(model, states, psi, cond, outs);
+    let q: Vec<&[f64]> = states.iter().map(|s| s[0]).collect();
+    let theta: Vec<f64> = psi.iter().map(|p| cond.controls.pitch(*p)).collect();
+    add_elastic_forces_many(model, &q, &theta, outs);
 }
 
-/// [`evaluate_loads_into`] at two points in one pass of the loads, each output
-/// bit for bit [`evaluate_loads_into`]'s; `states[l]` is (q, q̇, q̈) of point `l`.
-pub fn evaluate_loads_into_pair(
+/// [`evaluate_loads_into`] at each of several points (see
+/// [`evaluate_into_many`]), each output bit for bit [`evaluate_loads_into`]'s.
+pub fn evaluate_loads_into_many(
     model: &RotorModel,
-    states: [[&[f64]; 3]; 2],
-    psi: [f64; 2],
+    states: &[[&[f64]; 3]],
+    psi: &[f64],
     cond: &Conditions,
-    outs: [&mut [f64]; 2],
+    outs: &mut [Vec<f64>],
 ) {
-    let sums = ModalSums::new_pair(model, states);
-    loads_at::loads_from_sums_pair(model, [&sums[0], &sums[1]], psi, [cond, cond], outs);
+    let sums = ModalSums::new_many(model, states);
+    let refs: Vec<&ModalSums> = sums.iter().collect();
+    let conds = vec![cond; states.len()];
+    loads_at::loads_from_sums_many(model, &refs, psi, &conds, outs);
 }
 
 /// [`evaluate_into`] without the elastic forces: −Q (inertia and air loads) and

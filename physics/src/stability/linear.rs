@@ -30,9 +30,7 @@ use super::error::StabilityError;
 use crate::rotor::RotorModel;
 use crate::rotor::elastic::elastic_tangent;
 use crate::rotor::harmonic::PeriodicState;
-use crate::rotor::residual::{
-    Conditions, evaluate_loads_into, evaluate_loads_into_pair, output_len,
-};
+use crate::rotor::residual::{Conditions, evaluate_loads_into_many, output_len};
 
 /// Mass M = ∂R/∂q̈, damping C = ∂R/∂q̇ and stiffness K = ∂R/∂q (N×N,
 /// m0Ω²R³ per unit modal coordinate, time by 1/Ω) at one azimuth.
@@ -93,50 +91,48 @@ pub fn modal_matrices(
     let m = output_len(n);
     let x: Vec<f64> = [q, qd, qdd].concat();
     let scales: Vec<f64> = model.basis.shapes.iter().map(mode_scale).collect();
-    let mut f0 = vec![0.0; m];
-    evaluate_loads_into(model, q, qd, qdd, psi, cond, &mut f0);
-    let (mut fp, mut fm) = (vec![0.0; m], vec![0.0; m]);
+    // Affine in q̈: a unit step is exact and keeps round-off at ε|R|.
+    const MASS_STEP: f64 = 1.0;
+    // The points evaluated: x, then x ± h_j e_j for the C and K columns, then
+    // x + e_j for the M columns; all of them several in one pass of the loads
+    // (`evaluate_loads_into_many`, bit for bit one at a time).
+    let moved = |j: usize, to: f64| {
+        let mut y = x.clone();
+        y[j] = to;
+        y
+    };
+    let mut points = vec![x.clone()];
+    let mut steps = Vec::with_capacity(2 * n);
+    for j in 0..2 * n {
+        let xj = x[j];
+        let h = step * xj.abs().max(1.0) / scales[j % n];
+        steps.push(h);
+        points.push(moved(j, xj + h));
+        points.push(moved(j, xj - h));
+    }
+    for (j, xj) in x.iter().enumerate().skip(2 * n) {
+        points.push(moved(j, xj + MASS_STEP));
+    }
+    let states: Vec<[&[f64]; 3]> = points.iter().map(|y| split3(y, n)).collect();
+    let mut outs = vec![vec![0.0; m]; points.len()];
+    evaluate_loads_into_many(model, &states, &vec![psi; points.len()], cond, &mut outs);
+    let f0 = &outs[0];
     let mut mats = [
         DMatrix::zeros(n, n),
         DMatrix::zeros(n, n),
         DMatrix::zeros(n, n),
     ];
-    // Each difference's two evaluations in one pass of the loads (bit for bit
-    // two evaluations, `evaluate_loads_into_pair`): xa and xb are x moved.
-    let (mut xa, mut xb) = (x.clone(), x.clone());
-    for j in 0..2 * n {
+    for (j, h) in steps.iter().enumerate() {
         let (block, col) = (j / n, j % n);
-        let xj = x[j];
-        let h = step * xj.abs().max(1.0) / scales[col];
-        (xa[j], xb[j]) = (xj + h, xj - h);
-        let states = [split3(&xa, n), split3(&xb, n)];
-        evaluate_loads_into_pair(model, states, [psi; 2], cond, [&mut fp, &mut fm]);
-        (xa[j], xb[j]) = (xj, xj);
+        let (fp, fm) = (&outs[1 + 2 * j], &outs[2 + 2 * j]);
         for i in 0..n {
             mats[block][(i, col)] = (fp[i] - fm[i]) / (2.0 * h);
         }
     }
-    // Affine in q̈: a unit step is exact and keeps round-off at ε|R|. Two
-    // columns at a time.
-    const MASS_STEP: f64 = 1.0;
-    let columns: Vec<usize> = (2 * n..3 * n).collect();
-    for pair in columns.chunks(2) {
-        let (ja, jb) = (pair[0], pair.get(1).copied());
-        xa[ja] = x[ja] + MASS_STEP;
-        if let Some(jb) = jb {
-            xb[jb] = x[jb] + MASS_STEP;
-            let states = [split3(&xa, n), split3(&xb, n)];
-            evaluate_loads_into_pair(model, states, [psi; 2], cond, [&mut fp, &mut fm]);
-            xb[jb] = x[jb];
-        } else {
-            let [qa, qda, qdda] = split3(&xa, n);
-            evaluate_loads_into(model, qa, qda, qdda, psi, cond, &mut fp);
-        }
-        xa[ja] = x[ja];
-        for (j, f) in pair.iter().zip([&fp, &fm]) {
-            for i in 0..n {
-                mats[2][(i, j % n)] = (f[i] - f0[i]) / MASS_STEP;
-            }
+    for col in 0..n {
+        let fp = &outs[1 + 4 * n + col];
+        for i in 0..n {
+            mats[2][(i, col)] = (fp[i] - f0[i]) / MASS_STEP;
         }
     }
     let [mut stiffness, damping, mass] = mats;

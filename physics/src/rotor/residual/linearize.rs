@@ -7,9 +7,9 @@ use serde::{Deserialize, Serialize};
 
 use super::super::elastic::{Curvatures, add_elastic_forces, deformation_at, elastic_tangent};
 use super::super::model::RotorModel;
-use super::loads_at::loads_from_sums_pair;
+use super::loads_at::loads_from_sums_many;
 use super::sums::ModalSums;
-use super::{Conditions, N_PARAMS, evaluate_into, loads_from_sums, mass, output_len};
+use super::{Conditions, N_PARAMS, evaluate_into, mass, output_len};
 
 /// Derivatives of [`evaluate_into`]'s outputs (rows: N residuals, hub force,
 /// hub moment) with respect to q, q̇, q̈ and the [`Conditions`] parameters
@@ -271,13 +271,17 @@ fn differenced(
     (f0, jac)
 }
 
+/// Moved copies of the modal sums evaluated per pass of the loads (a multiple
+/// of two, so that a central difference's two steps share a pass).
+const WIDTH: usize = 4;
+
 /// The outputs of [`evaluate_loads_into`](super::evaluate_loads_into) and their
 /// q, q̇ and parameter columns by differences (see [`LinearizeOptions`]) at each
 /// of `conds`, the modal sums moved by each step rather than summed again
 /// ([`ModalSums`]) and each moved copy used for every condition; the q̈ columns
-/// are left zero. The evaluations go two at a time ([`loads_from_sums_pair`]):
-/// the +h and −h of a column (central) or two columns (forward), and the
-/// parameter steps.
+/// are left zero. The evaluations go several at a time
+/// ([`loads_from_sums_many`]): the steps of [`WIDTH`] / 2 columns (central) or
+/// of [`WIDTH`] columns (forward), and the parameter steps.
 fn differenced_loads(
     model: &RotorModel,
     q: &[f64],
@@ -307,8 +311,7 @@ fn differenced_loads(
             }
         };
     // The outputs at the base sums: the condition itself, then each parameter
-    // column's steps (+, and − if central), two at a time.
-    let mut outs = [vec![0.0; m], vec![0.0; m]];
+    // column's steps (+, and − if central).
     for (cond, (f0, jac)) in conds.iter().zip(&mut parts) {
         let p = cond.to_array();
         // (condition, column, signed step as represented; 0 for the condition).
@@ -323,26 +326,14 @@ fn differenced_loads(
                 evals.push((Conditions::from_array(&pp), j, pp[j] - p[j]));
             }
         }
-        let mut results: Vec<Vec<f64>> = Vec::with_capacity(evals.len());
-        for pair in evals.chunks(2) {
-            let [a, b] = &mut outs;
-            match pair {
-                [x, y] => {
-                    loads_from_sums_pair(model, [&base, &base], [psi; 2], [&x.0, &y.0], [a, b]);
-                    results.push(a.clone());
-                    results.push(b.clone());
-                }
-                [x] => {
-                    loads_from_sums(model, &base, psi, &x.0, a);
-                    results.push(a.clone());
-                }
-                _ => unreachable!("chunks of two"),
-            }
-        }
+        let k = evals.len();
+        let mut results = vec![vec![0.0; m]; k];
+        let at: Vec<&Conditions> = evals.iter().map(|e| &e.0).collect();
+        loads_from_sums_many(model, &vec![&base; k], &vec![psi; k], &at, &mut results);
         f0.copy_from_slice(&results[0]);
         let per = if central { 2 } else { 1 };
-        for (k, e) in evals[1..].chunks(per).enumerate() {
-            let r = 1 + k * per;
+        for (c, e) in evals[1..].chunks(per).enumerate() {
+            let r = 1 + c * per;
             let (hp, hm, fm) = if central {
                 (e[0].2, -e[1].2, &results[r + 1])
             } else {
@@ -352,20 +343,18 @@ fn differenced_loads(
         }
     }
     // The state columns: the sums moved by each step (+h, and −h if central),
-    // two moves at a time, each pair evaluated at every condition.
+    // WIDTH moves at a time, each group evaluated at every condition.
     let mut x: Vec<f64> = [q, qd].concat();
     let moves: Vec<(usize, bool)> = (0..2 * n)
-        .flat_map(|j| {
-            let plus = std::iter::once((j, true));
-            plus.chain(central.then_some((j, false)))
-        })
+        .flat_map(|j| std::iter::once((j, true)).chain(central.then_some((j, false))))
         .collect();
-    let mut moved = [base.clone(), base.clone()];
-    let mut res: Vec<[Vec<f64>; 2]> = conds.iter().map(|_| [vec![0.0; m], vec![0.0; m]]).collect();
-    for pair in moves.chunks(2) {
+    let mut moved = vec![base.clone(); WIDTH];
+    let mut res: Vec<Vec<Vec<f64>>> = conds.iter().map(|_| vec![vec![0.0; m]; WIDTH]).collect();
+    for group in moves.chunks(WIDTH) {
+        let w = group.len();
         // The steps as represented, so that the sums and the coordinates agree.
-        let mut steps = [0.0; 2];
-        for (slot, &(j, plus)) in pair.iter().enumerate() {
+        let mut steps = [0.0; WIDTH];
+        for (slot, &(j, plus)) in group.iter().enumerate() {
             let (l, rate) = (j % n, j >= n);
             let xj = x[j];
             let h = step * xj.abs().max(1.0);
@@ -383,25 +372,20 @@ fn differenced_loads(
             );
             x[j] = xj;
         }
-        for (cond, [a, b]) in conds.iter().zip(&mut res) {
-            if pair.len() == 2 {
-                loads_from_sums_pair(
-                    model,
-                    [&moved[0], &moved[1]],
-                    [psi; 2],
-                    [cond, cond],
-                    [a, b],
-                );
-            } else {
-                loads_from_sums(model, &moved[0], psi, cond, a);
-            }
+        let sums: Vec<&ModalSums> = moved[..w].iter().collect();
+        for (cond, out) in conds.iter().zip(&mut res) {
+            let (psis, cs) = ([psi; WIDTH], [cond; WIDTH]);
+            loads_from_sums_many(model, &sums, &psis[..w], &cs[..w], &mut out[..w]);
         }
-        for ((f0, jac), [a, b]) in parts.iter_mut().zip(&res) {
+        for ((f0, jac), out) in parts.iter_mut().zip(&res) {
             if central {
-                column(jac, f0, pair[0].0, steps[0], -steps[1], a, b);
+                for (k, pair) in group.chunks(2).enumerate() {
+                    let (a, b) = (2 * k, 2 * k + 1);
+                    column(jac, f0, pair[0].0, steps[a], -steps[b], &out[a], &out[b]);
+                }
             } else {
-                for (slot, &(j, _)) in pair.iter().enumerate() {
-                    column(jac, f0, j, steps[slot], 0.0, [a, b][slot], a);
+                for (slot, &(j, _)) in group.iter().enumerate() {
+                    column(jac, f0, j, steps[slot], 0.0, &out[slot], &out[slot]);
                 }
             }
         }

@@ -1,11 +1,14 @@
 //! The inertia and air loads of [`evaluate_loads_into`](super::evaluate_loads_into)
 //! from the modal sums, written once over a [`Lane`] type: in `f64` one
-//! evaluation, in [`F2`] two side by side (two differenced columns of a
-//! linearization, or two azimuths of a balance), each lane with the bits of the
-//! `f64` evaluation (`lanes.rs`; test `two_lanes_give_each_evaluation_its_own_bits`).
+//! evaluation, in [`F4`] (AVX) or [`F2`] (SSE2) four or two side by side
+//! (differenced columns of a linearization, azimuths of a balance), each lane
+//! with the bits of the `f64` evaluation (`lanes.rs`; test
+//! `evaluations_in_lanes_give_each_its_own_bits`).
 
 use super::super::jet::{JetOf, carried, cross, dot, first, rot_z, second, value};
-use super::super::lanes::{F2, Lane};
+#[cfg(target_arch = "x86_64")]
+use super::super::lanes::F4;
+use super::super::lanes::{F2, Lane, Wide, each3, each6, have_f4};
 use super::super::model::RotorModel;
 use super::Conditions;
 use super::sums::ModalSums;
@@ -35,27 +38,25 @@ impl SumsAt<f64> for ModalSums {
     }
 }
 
-impl SumsAt<F2> for [&ModalSums; 2] {
+impl<S: Wide> SumsAt<S> for [&ModalSums] {
     #[inline(always)]
-    fn jets(&self, i: usize) -> [JetOf<F2>; 6] {
-        let (a, b) = (&self[0].jets[i], &self[1].jets[i]);
-        std::array::from_fn(|k| {
+    fn jets(&self, i: usize) -> [JetOf<S>; 6] {
+        each6!(|k| {
             JetOf::new(
-                F2::new(a[k].v, b[k].v),
-                F2::new(a[k].d, b[k].d),
-                F2::new(a[k].dd, b[k].dd),
+                S::gather(|l| self[l].jets[i][k].v),
+                S::gather(|l| self[l].jets[i][k].d),
+                S::gather(|l| self[l].jets[i][k].dd),
             )
         })
     }
     #[inline(always)]
-    fn trig(&self, i: usize) -> [F2; 6] {
-        let (a, b) = (&self[0].trig[i], &self[1].trig[i]);
-        std::array::from_fn(|k| F2::new(a[k], b[k]))
+    fn trig(&self, i: usize) -> [S; 6] {
+        each6!(|k| S::gather(|l| self[l].trig[i][k]))
     }
     #[inline(always)]
-    fn g(&self, i: usize, k: usize) -> F2 {
+    fn g(&self, i: usize, k: usize) -> S {
         let n = self[0].n_modes();
-        F2::new(self[0].g[i * n + k], self[1].g[i * n + k])
+        S::gather(|l| self[l].g[i * n + k])
     }
 }
 
@@ -81,16 +82,17 @@ impl CondAt<f64> {
     }
 }
 
-impl CondAt<F2> {
-    fn of(c: [&Conditions; 2]) -> Self {
-        let [a, b] = c.map(CondAt::<f64>::of);
-        let two = |x: &[f64; 3], y: &[f64; 3]| std::array::from_fn(|i| F2::new(x[i], y[i]));
+impl<S: Wide> CondAt<S> {
+    #[inline(always)]
+    fn of_each(c: &[&Conditions]) -> Self {
+        let each = |f: &dyn Fn(&Conditions) -> [f64; 3]| each3!(|i| S::gather(|l| f(c[l])[i]));
+        let k = |x: &Conditions| [x.controls.theta_0, x.controls.theta_1c, x.controls.theta_1s];
         Self {
-            theta: two(&a.theta, &b.theta),
-            inflow: F2::new(a.inflow, b.inflow),
-            velocity: two(&a.velocity, &b.velocity),
-            omega: two(&a.omega, &b.omega),
-            acceleration: two(&a.acceleration, &b.acceleration),
+            theta: each(&k),
+            inflow: S::gather(|l| c[l].inflow),
+            velocity: each(&|x| x.hub.velocity),
+            omega: each(&|x| x.hub.angular_velocity),
+            acceleration: each(&|x| x.hub.acceleration),
         }
     }
 }
@@ -107,35 +109,81 @@ pub(super) fn loads_from_sums(
     loads_at(model, sums, psi, &CondAt::<f64>::of(cond), out);
 }
 
-/// [`loads_from_sums`] twice in one pass: lane `l` is the evaluation of
-/// `sums[l]` at `psi[l]` and `conds[l]` into `outs[l]`, bit for bit.
-pub(super) fn loads_from_sums_pair(
+/// [`loads_from_sums`] for each l: `sums[l]` at `psi[l]` and `conds[l]` into
+/// `outs[l]`, each bit for bit its own evaluation, four at a time in [`F4`]
+/// lanes where the processor has AVX, two at a time in [`F2`] otherwise.
+pub(super) fn loads_from_sums_many(
     model: &RotorModel,
-    sums: [&ModalSums; 2],
-    psi: [f64; 2],
-    conds: [&Conditions; 2],
-    outs: [&mut [f64]; 2],
+    sums: &[&ModalSums],
+    psi: &[f64],
+    conds: &[&Conditions],
+    outs: &mut [Vec<f64>],
 ) {
-    const MAX: usize = 32;
-    let n = outs[0].len();
-    if n > MAX {
-        let [a, b] = outs;
-        loads_from_sums(model, sums[0], psi[0], conds[0], a);
-        loads_from_sums(model, sums[1], psi[1], conds[1], b);
-        return;
+    let m = super::output_len(model.n_modes());
+    let fits = m <= MAX_OUTPUTS;
+    let f4 = fits && have_f4();
+    let mut i = 0;
+    while i < sums.len() {
+        let rest = sums.len() - i;
+        let w = if f4 && rest >= 4 {
+            4
+        } else if fits && rest >= 2 {
+            2
+        } else {
+            1
+        };
+        let r = i..i + w;
+        let (s, p, c, o) = (
+            &sums[r.clone()],
+            &psi[r.clone()],
+            &conds[r.clone()],
+            &mut outs[r],
+        );
+        match w {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `have_f4()` said this processor has AVX.
+            4 => unsafe { loads_f4(model, s, p, c, o) },
+            2 => loads_wide::<F2>(model, s, p, c, o),
+            _ => loads_from_sums(model, s[0], p[0], c[0], &mut o[0]),
+        }
+        i += w;
     }
-    let mut lanes = [F2::splat(0.0); MAX];
+}
+
+/// The longest output the lane buffers hold (N + 6 ≤ 32, N ≤ 26 modes).
+const MAX_OUTPUTS: usize = 32;
+
+/// [`loads_wide`] in four lanes, compiled for AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn loads_f4(
+    model: &RotorModel,
+    sums: &[&ModalSums],
+    psi: &[f64],
+    conds: &[&Conditions],
+    outs: &mut [Vec<f64>],
+) {
+    loads_wide::<F4>(model, sums, psi, conds, outs);
+}
+
+/// The loads of `S::N` evaluations in the lanes of `S`.
+#[inline(always)]
+fn loads_wide<S: Wide>(
+    model: &RotorModel,
+    sums: &[&ModalSums],
+    psi: &[f64],
+    conds: &[&Conditions],
+    outs: &mut [Vec<f64>],
+) {
+    let n = outs[0].len();
+    let mut lanes = [S::splat(0.0); MAX_OUTPUTS];
     let lanes = &mut lanes[..n];
-    loads_at(
-        model,
-        &sums,
-        F2::new(psi[0], psi[1]),
-        &CondAt::<F2>::of(conds),
-        lanes,
-    );
-    let [a, b] = outs;
-    for ((x, y), l) in a.iter_mut().zip(b.iter_mut()).zip(lanes.iter()) {
-        [*x, *y] = l.lanes();
+    let psi = S::gather(|l| psi[l]);
+    loads_at(model, sums, psi, &CondAt::of_each(conds), lanes);
+    for (l, out) in outs.iter_mut().enumerate() {
+        for (x, v) in out.iter_mut().zip(lanes.iter()) {
+            *x = v.lane(l);
+        }
     }
 }
 
@@ -144,7 +192,7 @@ pub(super) fn loads_from_sums_pair(
 #[inline(always)]
 fn loads_at<S: Lane>(
     model: &RotorModel,
-    sums: &impl SumsAt<S>,
+    sums: &(impl SumsAt<S> + ?Sized),
     psi: S,
     cond: &CondAt<S>,
     out: &mut [S],
@@ -163,7 +211,6 @@ fn loads_at<S: Lane>(
     let theta = JetOf::constant(c[0]) + cpsi.scale_by(c[1]) + spsi.scale_by(c[2]);
     let (st, ct) = theta.v.sin_cos();
     let (sp, cp) = (spsi.v, cpsi.v);
-    let to_blade = |y: [S; 3]| [cp * y[0] + sp * y[1], -sp * y[0] + cp * y[1], y[2]];
     let mut force = [zero; 3];
     let mut moment = [zero; 3];
     for (i, p) in model.points().iter().enumerate() {
@@ -189,14 +236,14 @@ fn loads_at<S: Lane>(
         let e_zeta = carried(&omega, &rot_z(cpsi, spsi, &e_zeta_b));
         let x0 = value(&p0);
         let (v0, a0) = (first(&p0), second(&p0));
-        let vel0: [S; 3] = std::array::from_fn(|i| cond.velocity[i] + v0[i]);
-        let acc0: [S; 3] = std::array::from_fn(|i| cond.acceleration[i] + a0[i]);
+        let vel0: [S; 3] = each3!(|i| cond.velocity[i] + v0[i]);
+        let acc0: [S; 3] = each3!(|i| cond.acceleration[i] + a0[i]);
         let (en, ez) = (value(&e_eta), value(&e_zeta));
         let (den, dden, ddez) = (first(&e_eta), second(&e_eta), second(&e_zeta));
 
         // Quasi-steady aerodynamics from the relative air velocity.
         let eta_alpha = p.x_a - alpha_back;
-        let rel: [S; 3] = std::array::from_fn(|i| {
+        let rel: [S; 3] = each3!(|i| {
             let air = if i == 2 { -cond.inflow } else { zero };
             air - vel0[i] - den[i] * eta_alpha
         });
@@ -211,7 +258,7 @@ fn loads_at<S: Lane>(
             (ut * lift_slope * ut * up / umag + umag * cd0 * up) * k_aero,
             zero,
         );
-        let fa: [S; 3] = std::array::from_fn(|i| f_eta * en[i] + f_zeta * ez[i]);
+        let fa: [S; 3] = each3!(|i| f_eta * en[i] + f_zeta * ez[i]);
         // Pitch-rate couple τ about e_x = e_η × e_ζ: as a δe_η coefficient τ e_ζ its
         // virtual work is τ e_ζ·(δϑ × e_η) = τ δϑ·e_x.
         let mut tau = umag * (k_aero * chord * chord) * rp.pitch_rate_moment * dot(&den, &ez);
@@ -221,13 +268,17 @@ fn loads_at<S: Lane>(
         }
 
         // Load per length at the EA (f0) and the coefficients of δe_η and δe_ζ.
-        let f0: [S; 3] = std::array::from_fn(|i| acc0[i] * -p.mass - dden[i] * p.mass_xi + fa[i]);
-        let feta: [S; 3] = std::array::from_fn(|i| {
+        let f0: [S; 3] = each3!(|i| acc0[i] * -p.mass - dden[i] * p.mass_xi + fa[i]);
+        let feta: [S; 3] = each3!(|i| {
             acc0[i] * -p.mass_xi - dden[i] * p.mass_k2 + fa[i] * p.x_a + tau * ez[i]
         });
-        let fzeta: [S; 3] = std::array::from_fn(|i| ddez[i] * -p.mass_k1);
+        let fzeta: [S; 3] = each3!(|i| ddez[i] * -p.mass_k1);
 
-        let (f0b, fetab, fzetab) = (to_blade(f0), to_blade(feta), to_blade(fzeta));
+        let (f0b, fetab, fzetab) = (
+            to_blade(cp, sp, f0),
+            to_blade(cp, sp, feta),
+            to_blade(cp, sp, fzeta),
+        );
         let (sa, ca, sb, cb, sc, cc) = (sa.v, ca.v, sb.v, cb.v, sc.v, cc.v);
         let deta_da = [sa * sb * sc - ca * cc, -ca * sb * sc - sa * cc, zero];
         let deta_db = [-ca * cb * sc, -sa * cb * sc, -sb * sc];
@@ -258,4 +309,10 @@ fn loads_at<S: Lane>(
     }
     out[n..n + 3].copy_from_slice(&force);
     out[n + 3..n + 6].copy_from_slice(&moment);
+}
+
+/// Hub to blade axes: a rotation by −ψ about z, given (cos ψ, sin ψ).
+#[inline(always)]
+fn to_blade<S: Lane>(cp: S, sp: S, y: [S; 3]) -> [S; 3] {
+    [cp * y[0] + sp * y[1], -sp * y[0] + cp * y[1], y[2]]
 }

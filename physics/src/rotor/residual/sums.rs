@@ -5,7 +5,9 @@
 //! by the step times a column of G), O(N) per point instead of O(N²).
 
 use super::super::jet::{Jet, JetOf};
-use super::super::lanes::{F2, Lane};
+#[cfg(target_arch = "x86_64")]
+use super::super::lanes::F4;
+use super::super::lanes::{F2, Lane, Wide, each6, have_f4};
 use super::super::model::RotorModel;
 
 /// At each span point: v, w, v', w', φ and the foreshortening
@@ -50,35 +52,28 @@ impl ModalSums {
         sums
     }
 
-    /// [`new`](Self::new) at two states (`states[l]` = (q, q̇, q̈)) in one pass,
-    /// two lanes ([`F2`]), each bit for bit [`new`](Self::new)'s.
-    pub(super) fn new_pair(model: &RotorModel, states: [[&[f64]; 3]; 2]) -> [Self; 2] {
-        let n = model.n_modes();
-        let points = model.points();
-        let [a, b] = states;
-        let lanes = |k: usize| -> Vec<F2> { (0..n).map(|l| F2::new(a[k][l], b[k][l])).collect() };
-        let (q, qd, qdd) = (lanes(0), lanes(1), lanes(2));
-        let empty = || Self {
-            n,
-            jets: Vec::with_capacity(points.len()),
-            g: vec![0.0; points.len() * n],
-            gd: vec![0.0; points.len() * n],
-            trig: Vec::with_capacity(points.len()),
-        };
-        let mut out = [empty(), empty()];
-        let (mut g, mut gd) = (vec![F2::splat(0.0); n], vec![F2::splat(0.0); n]);
-        for i in 0..points.len() {
-            let jets = point_sums(model, i, &q, &qd, &qdd, &mut g, &mut gd);
-            for (lane, sums) in out.iter_mut().enumerate() {
-                let pick = |x: F2| x.lanes()[lane];
-                let j = jets.map(|j| Jet::new(pick(j.v), pick(j.d), pick(j.dd)));
-                sums.trig.push(trig(&j));
-                sums.jets.push(j);
-                for k in 0..n {
-                    sums.g[i * n + k] = pick(g[k]);
-                    sums.gd[i * n + k] = pick(gd[k]);
+    /// [`new`](Self::new) at each of `states` (`states[l]` = (q, q̇, q̈)), each
+    /// bit for bit [`new`](Self::new)'s, four at a time in [`F4`] lanes where
+    /// the processor has AVX, two at a time in [`F2`] otherwise.
+    pub(super) fn new_many(model: &RotorModel, states: &[[&[f64]; 3]]) -> Vec<Self> {
+        let f4 = have_f4();
+        let mut out = Vec::with_capacity(states.len());
+        let mut i = 0;
+        while i < states.len() {
+            let rest = states.len() - i;
+            let w = if f4 && rest >= 4 { 4 } else { rest.min(2) };
+            let group = &states[i..i + w];
+            match w {
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: `have_f4()` said this processor has AVX.
+                4 => unsafe { new_f4(model, group, &mut out) },
+                2 => new_wide::<F2>(model, group, &mut out),
+                _ => {
+                    let [q, qd, qdd] = group[0];
+                    out.push(Self::new(model, q, qd, qdd));
                 }
             }
+            i += w;
         }
         out
     }
@@ -138,6 +133,58 @@ impl ModalSums {
         if !rate {
             for (t, j) in s.trig.iter_mut().zip(&s.jets) {
                 *t = trig(j);
+            }
+        }
+    }
+}
+
+/// [`new_wide`] in four lanes, compiled for AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn new_f4(model: &RotorModel, states: &[[&[f64]; 3]], out: &mut Vec<ModalSums>) {
+    new_wide::<F4>(model, states, out);
+}
+
+/// The sums of `S::N` states in the lanes of `S`, appended to `out`.
+#[inline(always)]
+fn new_wide<S: Wide>(model: &RotorModel, states: &[[&[f64]; 3]], out: &mut Vec<ModalSums>) {
+    let n = model.n_modes();
+    let points = model.points();
+    let lanes = |k: usize| -> Vec<S> { (0..n).map(|l| S::gather(|i| states[i][k][l])).collect() };
+    let (q, qd, qdd) = (lanes(0), lanes(1), lanes(2));
+    let first = out.len();
+    for _ in 0..S::N {
+        out.push(ModalSums {
+            n,
+            jets: Vec::with_capacity(points.len()),
+            g: vec![0.0; points.len() * n],
+            gd: vec![0.0; points.len() * n],
+            trig: Vec::with_capacity(points.len()),
+        });
+    }
+    let (mut g, mut gd) = (vec![S::splat(0.0); n], vec![S::splat(0.0); n]);
+    let (mut gl, mut gdl) = (vec![[0.0; 4]; n], vec![[0.0; 4]; n]);
+    for i in 0..points.len() {
+        let jets = point_sums(model, i, &q, &qd, &qdd, &mut g, &mut gd);
+        // Each value's lanes, then each lane's values.
+        let mut vals = [[0.0; 4]; 18];
+        for (k, j) in jets.iter().enumerate() {
+            j.v.store(&mut vals[3 * k]);
+            j.d.store(&mut vals[3 * k + 1]);
+            j.dd.store(&mut vals[3 * k + 2]);
+        }
+        for k in 0..n {
+            g[k].store(&mut gl[k]);
+            gd[k].store(&mut gdl[k]);
+        }
+        for (lane, sums) in out[first..].iter_mut().enumerate() {
+            let v = |k: usize| vals[k][lane];
+            let j: [Jet; 6] = each6!(|k| Jet::new(v(3 * k), v(3 * k + 1), v(3 * k + 2)));
+            sums.trig.push(trig(&j));
+            sums.jets.push(j);
+            for k in 0..n {
+                sums.g[i * n + k] = gl[k][lane];
+                sums.gd[i * n + k] = gdl[k][lane];
             }
         }
     }

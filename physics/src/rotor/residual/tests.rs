@@ -317,55 +317,70 @@ fn linearizing_conditions_together_gives_each_its_own_bits() {
     }
 }
 
-/// The loads of two evaluations in one pass (two lanes) are, bit for bit, the
-/// two evaluations made one at a time: different states, azimuths and
-/// conditions in the two lanes, and the pair of full residuals too.
+/// The loads of several evaluations in one pass (four lanes with AVX, two
+/// otherwise, one for what is left) are, bit for bit, the evaluations made one
+/// at a time: different states, azimuths and conditions in the lanes, for 1 to
+/// 7 evaluations; and so are the full residuals (`evaluate_into_many`, whose
+/// elastic forces also go in lanes).
 #[test]
-fn two_lanes_give_each_evaluation_its_own_bits() {
-    use super::loads_at::{loads_from_sums, loads_from_sums_pair};
+fn evaluations_in_lanes_give_each_its_own_bits() {
+    use super::loads_at::{loads_from_sums, loads_from_sums_many};
     let model = offset_fe_model();
     let n = model.n_modes();
     let state = |phase: f64| -> [Vec<f64>; 3] {
         let amp = |k: usize, p: f64| 0.02 / mode_scale(model, k) * (1.7 * k as f64 + p).cos();
         [0.0, 1.0, 2.0].map(|d| (0..n).map(|k| amp(k, phase + d)).collect())
     };
-    let (sa, sb) = (state(0.2), state(1.9));
-    let cond = |t0: f64, u: f64, qr: f64| Conditions {
+    let cond = |i: usize| Conditions {
         controls: Controls {
-            theta_0: t0,
+            theta_0: 0.15 + 0.01 * i as f64,
             theta_1c: 0.01,
             theta_1s: -0.08,
         },
         hub: HubMotion {
-            velocity: [u, 0.001, 0.02],
-            angular_velocity: [0.0, qr, 0.0],
-            acceleration: [0.0, 0.0, qr * qr],
+            velocity: [-0.3 + 0.04 * i as f64, 0.001, 0.02],
+            angular_velocity: [0.0, 0.003 * i as f64, 0.0],
+            acceleration: [0.0, 0.0, 1e-5 * i as f64],
         },
         inflow: 0.04,
     };
-    let (ca, cb) = (cond(0.15, -0.3, 0.0), cond(0.2, -0.05, 0.02));
-    let (pa, pb) = (0.3, 4.4);
-    let sums_a = ModalSums::new(model, &sa[0], &sa[1], &sa[2]);
-    let sums_b = ModalSums::new(model, &sb[0], &sb[1], &sb[2]);
+    let states: Vec<[Vec<f64>; 3]> = (0..7).map(|i| state(0.2 + 0.9 * i as f64)).collect();
+    let conds: Vec<Conditions> = (0..7).map(cond).collect();
+    let psis: Vec<f64> = (0..7).map(|i| 0.3 + 0.8 * i as f64).collect();
+    let sums: Vec<ModalSums> = states
+        .iter()
+        .map(|s| ModalSums::new(model, &s[0], &s[1], &s[2]))
+        .collect();
     let m = output_len(n);
     let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<u64>>();
-    let (mut one_a, mut one_b) = (vec![0.0; m], vec![0.0; m]);
-    loads_from_sums(model, &sums_a, pa, &ca, &mut one_a);
-    loads_from_sums(model, &sums_b, pb, &cb, &mut one_b);
-    let (mut two_a, mut two_b) = (vec![1.0; m], vec![1.0; m]);
-    let pair = [&sums_a, &sums_b];
-    loads_from_sums_pair(model, pair, [pa, pb], [&ca, &cb], [&mut two_a, &mut two_b]);
-    assert_eq!(bits(&two_a), bits(&one_a));
-    assert_eq!(bits(&two_b), bits(&one_b));
+    let alone: Vec<Vec<f64>> = (0..7)
+        .map(|i| {
+            let mut out = vec![0.0; m];
+            loads_from_sums(model, &sums[i], psis[i], &conds[i], &mut out);
+            out
+        })
+        .collect();
     // The lanes hold different evaluations.
-    assert_ne!(bits(&one_a), bits(&one_b));
-    // Full residuals at two azimuths.
-    let states = [[&sa[0][..], &sa[1], &sa[2]], [&sb[0][..], &sb[1], &sb[2]]];
-    let (mut ra, mut rb) = (vec![0.0; m], vec![0.0; m]);
-    evaluate_into_pair(model, states, [pa, pb], &ca, [&mut ra, &mut rb]);
-    let mut alone = vec![0.0; m];
-    evaluate_into(model, &sa[0], &sa[1], &sa[2], pa, &ca, &mut alone);
-    assert_eq!(bits(&ra), bits(&alone));
-    evaluate_into(model, &sb[0], &sb[1], &sb[2], pb, &ca, &mut alone);
-    assert_eq!(bits(&rb), bits(&alone));
+    assert_ne!(bits(&alone[0]), bits(&alone[1]));
+    for k in 1..=7 {
+        let refs: Vec<&ModalSums> = sums[..k].iter().collect();
+        let cs: Vec<&Conditions> = conds[..k].iter().collect();
+        let mut outs = vec![vec![1.0; m]; k];
+        loads_from_sums_many(model, &refs, &psis[..k], &cs, &mut outs);
+        for i in 0..k {
+            assert_eq!(bits(&outs[i]), bits(&alone[i]), "{k} evaluations, lane {i}");
+        }
+    }
+    // Full residuals, one condition, the modal sums formed in lanes too.
+    let views: Vec<[&[f64]; 3]> = states.iter().map(|s| [&s[0][..], &s[1], &s[2]]).collect();
+    for k in 1..=7 {
+        let mut outs = vec![vec![0.0; m]; k];
+        evaluate_into_many(model, &views[..k], &psis[..k], &conds[0], &mut outs);
+        for i in 0..k {
+            let mut one = vec![0.0; m];
+            let s = &states[i];
+            evaluate_into(model, &s[0], &s[1], &s[2], psis[i], &conds[0], &mut one);
+            assert_eq!(bits(&outs[i]), bits(&one), "{k} residuals, lane {i}");
+        }
+    }
 }
