@@ -260,6 +260,10 @@ impl Lane for F2 {
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
         let [a, b] = self.lanes();
+        if a.to_bits() == b.to_bits() {
+            let (s, c) = a.sin_cos();
+            return (F2::splat(s), F2::splat(c));
+        }
         let ((sa, ca), (sb, cb)) = (a.sin_cos(), b.sin_cos());
         (F2::new(sa, sb), F2::new(ca, cb))
     }
@@ -390,6 +394,12 @@ mod wide4 {
         #[inline(always)]
         fn sin_cos(self) -> (Self, Self) {
             let [a, b, c, d] = self.lanes();
+            if [b, c, d].iter().all(|x| x.to_bits() == a.to_bits()) {
+                // One angle in every lane (the azimuth of a linearization's
+                // columns): the same bits from one call.
+                let (s, c) = a.sin_cos();
+                return (Self::splat(s), Self::splat(c));
+            }
             let (sa, ca) = a.sin_cos();
             let (sb, cb) = b.sin_cos();
             let (sc, cc) = c.sin_cos();
