@@ -315,7 +315,7 @@ pub fn have_f4() -> bool {
 }
 
 #[cfg(target_arch = "x86_64")]
-pub use wide4::F4;
+pub(crate) use wide4::F4;
 
 /// Four f64 lanes in one AVX register. Only code inside a function compiled
 /// with `#[target_feature(enable = "avx")]`, called after [`have_f4`], may use
@@ -328,7 +328,7 @@ mod wide4 {
     use super::{Lane, Wide};
 
     #[derive(Clone, Copy, Debug)]
-    pub struct F4(__m256d);
+    pub(crate) struct F4(__m256d);
 
     // SAFETY (every `unsafe` block below): F4 values exist only in code that
     // runs after `have_f4()` returned true (see the module's doc), so AVX is

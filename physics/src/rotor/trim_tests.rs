@@ -192,31 +192,21 @@ fn perturbations_solved_together_give_each_its_own_bits() {
     let n = Numerics::default();
     let t = trim(&model, &ac, &n, None).unwrap();
     let d = 2e-3;
+    // (u, w, q, θ_1s, θ₀)
+    let p = |[u, w, q, theta_1s, theta_0]: [f64; 5]| Perturbation {
+        u,
+        w,
+        q,
+        theta_1s,
+        theta_0,
+    };
     let ps = [
-        Perturbation {
-            u: d,
-            ..Default::default()
-        },
-        Perturbation {
-            u: -d,
-            ..Default::default()
-        },
-        Perturbation {
-            q: d,
-            ..Default::default()
-        },
-        Perturbation {
-            theta_0: d,
-            ..Default::default()
-        },
-        Perturbation {
-            theta_1s: -d,
-            ..Default::default()
-        },
-        Perturbation {
-            w: d,
-            ..Default::default()
-        },
+        p([d, 0.0, 0.0, 0.0, 0.0]),
+        p([-d, 0.0, 0.0, 0.0, 0.0]),
+        p([0.0, 0.0, d, 0.0, 0.0]),
+        p([0.0, 0.0, 0.0, 0.0, d]),
+        p([0.0, 0.0, 0.0, -d, 0.0]),
+        p([0.0, d, 0.0, 0.0, 0.0]),
     ];
     for method in [LinearizeMethod::Hybrid, LinearizeMethod::Differenced] {
         let together = perturb_many(&model, &ac, &n, &t.state, &ps, method).unwrap();
