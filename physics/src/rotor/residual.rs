@@ -29,6 +29,8 @@
 //! twist, and the components of flap, lag and body rates along the span).
 //! Gravity on the blade is neglected.
 
+use std::ops::{Add, Mul, Neg, Sub};
+
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
@@ -220,6 +222,43 @@ pub fn evaluate_loads_into(
 ) {
     let sums = ModalSums::new(model, q, qd, qdd);
     loads_from_sums(model, &sums, psi, cond, out);
+}
+
+/// The section's chord and normal axes e_η, e_ζ in blade axes, from (sin, cos) of
+/// v' (a), w' (b) and θ + φ (c): the columns of R_z(v')·R_y(−w')·R_x(θ + φ). Over
+/// any number type (values, jets, lanes), in one order of operations.
+#[inline(always)]
+fn section_axes<T>(sa: T, ca: T, sb: T, cb: T, sc: T, cc: T) -> [[T; 3]; 2]
+where
+    T: Copy + Add<Output = T> + Sub<Output = T> + Mul<Output = T> + Neg<Output = T>,
+{
+    [
+        [
+            -(ca * sb * sc) - sa * cc,
+            -(sa * sb * sc) + ca * cc,
+            cb * sc,
+        ],
+        [
+            -(ca * sb * cc) + sa * sc,
+            -(sa * sb * cc) - ca * sc,
+            cb * cc,
+        ],
+    ]
+}
+
+/// ∂e_η/∂v', ∂e_η/∂w', ∂e_ζ/∂v', ∂e_ζ/∂w' of [`section_axes`] (`zero` of the
+/// number type for the components that do not depend on them).
+#[inline(always)]
+fn section_axes_slopes<T>(sa: T, ca: T, sb: T, cb: T, sc: T, cc: T, zero: T) -> [[T; 3]; 4]
+where
+    T: Copy + Add<Output = T> + Sub<Output = T> + Mul<Output = T> + Neg<Output = T>,
+{
+    [
+        [sa * sb * sc - ca * cc, -ca * sb * sc - sa * cc, zero],
+        [-ca * cb * sc, -sa * cb * sc, -sb * sc],
+        [sa * sb * cc + ca * sc, -ca * sb * cc + sa * sc, zero],
+        [-ca * cb * cc, -sa * cb * cc, -sb * cc],
+    ]
 }
 
 mod linearize;

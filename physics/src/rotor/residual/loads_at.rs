@@ -10,8 +10,8 @@ use super::super::jet::{JetOf, carried, cross, dot, first, rot_z, second, value}
 use super::super::lanes::F4;
 use super::super::lanes::{F2, Lane, Wide, each3, each6, have_f4};
 use super::super::model::RotorModel;
-use super::Conditions;
 use super::sums::ModalSums;
+use super::{Conditions, section_axes, section_axes_slopes};
 
 /// What the loads read of the modal sums at span point `i`, per lane.
 trait SumsAt<S> {
@@ -220,16 +220,7 @@ fn loads_at<S: Lane>(
         let (sb, cb) = dw.sin_cos_from(t[2], t[3]);
         // θ + φ by the angle-addition formulas: the sums keep sin φ, cos φ.
         let (sc, cc) = (theta + ph).sin_cos_from(st * t[5] + ct * t[4], ct * t[5] - st * t[4]);
-        let e_eta_b = [
-            -(ca * sb * sc) - sa * cc,
-            -(sa * sb * sc) + ca * cc,
-            cb * sc,
-        ];
-        let e_zeta_b = [
-            -(ca * sb * cc) + sa * sc,
-            -(sa * sb * cc) - ca * sc,
-            cb * cc,
-        ];
+        let [e_eta_b, e_zeta_b] = section_axes(sa, ca, sb, cb, sc, cc);
         let p0_b = [JetOf::constant(S::splat(p.r)) + u, v, w];
         let p0 = carried(&omega, &rot_z(cpsi, spsi, &p0_b));
         let e_eta = carried(&omega, &rot_z(cpsi, spsi, &e_eta_b));
@@ -280,10 +271,8 @@ fn loads_at<S: Lane>(
             to_blade(cp, sp, fzeta),
         );
         let (sa, ca, sb, cb, sc, cc) = (sa.v, ca.v, sb.v, cb.v, sc.v, cc.v);
-        let deta_da = [sa * sb * sc - ca * cc, -ca * sb * sc - sa * cc, zero];
-        let deta_db = [-ca * cb * sc, -sa * cb * sc, -sb * sc];
-        let dzeta_da = [sa * sb * cc + ca * sc, -ca * sb * cc + sa * sc, zero];
-        let dzeta_db = [-ca * cb * cc, -sa * cb * cc, -sb * cc];
+        let [deta_da, deta_db, dzeta_da, dzeta_db] =
+            section_axes_slopes(sa, ca, sb, cb, sc, cc, zero);
         let enb = value(&e_eta_b);
         let ezb = value(&e_zeta_b);
         // ∂e_η/∂θ = e_ζ and ∂e_ζ/∂θ = −e_η.

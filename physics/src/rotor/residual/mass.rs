@@ -18,6 +18,7 @@ use nalgebra::DMatrix;
 
 use super::super::jet::{cross, dot};
 use super::super::model::RotorModel;
+use super::{section_axes, section_axes_slopes};
 
 /// Writes ∂(outputs)/∂q̈ (rows: N residuals, hub force, hub moment, as in
 /// [`evaluate_into`](super::evaluate_into)) into columns `col0..col0 + N` of
@@ -50,20 +51,9 @@ pub(super) fn write_mass_columns(
         let (sa, ca) = dv.sin_cos();
         let (sb, cb) = dw.sin_cos();
         let (sc, cc) = (theta + ph).sin_cos();
-        let enb = [
-            -(ca * sb * sc) - sa * cc,
-            -(sa * sb * sc) + ca * cc,
-            cb * sc,
-        ];
-        let ezb = [
-            -(ca * sb * cc) + sa * sc,
-            -(sa * sb * cc) - ca * sc,
-            cb * cc,
-        ];
-        let deta_da = [sa * sb * sc - ca * cc, -ca * sb * sc - sa * cc, 0.0];
-        let deta_db = [-ca * cb * sc, -sa * cb * sc, -sb * sc];
-        let dzeta_da = [sa * sb * cc + ca * sc, -ca * sb * cc + sa * sc, 0.0];
-        let dzeta_db = [-ca * cb * cc, -sa * cb * cc, -sb * cc];
+        let [enb, ezb] = section_axes(sa, ca, sb, cb, sc, cc);
+        let [deta_da, deta_db, dzeta_da, dzeta_db] =
+            section_axes_slopes(sa, ca, sb, cb, sc, cc, 0.0);
         for (k, s) in p.shapes.iter().enumerate() {
             let row = &p.foreshortening[k * n..(k + 1) * n];
             let g: f64 = row.iter().zip(q).map(|(a, b)| a * b).sum();
